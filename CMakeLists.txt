@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(egotwin VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(EGOTWIN_BUILD_TESTS "Build the test suite and the benchmark program" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+# Double-precision Bullet: every translation unit that includes Bullet headers
+# must see BT_USE_DOUBLE_PRECISION, which the imported target carries.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+
+# Where the CLI looks for assets/ when EGOTWIN_ASSETS is unset and no
+# installed copy sits beside the executable.
+set(EGOTWIN_SOURCE_ASSETS "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+set(EGOTWIN_INSTALL_ASSETS "${CMAKE_INSTALL_DATADIR}/egotwin/assets")
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(twin)
+add_subdirectory(retarget)
+add_subdirectory(render)
+add_subdirectory(replay)
+
+if(EGOTWIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY assets/ DESTINATION ${EGOTWIN_INSTALL_ASSETS})

@@ -1,0 +1,22 @@
+// Camera models, GL-free: the pinhole with OpenCV's radial-tangential
+// distortion and OpenCV's fisheye (Kannala-Brandt) model.
+//
+// Ports: in  a CameraDesc (from the robot config), points in the optical
+//            camera frame (x right, y down, z forward, m);
+//        out pixel coordinates (u right, v down, px).
+// Called by the renderer's remap and the skeleton overlay.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+
+#include "twin/robot_description.h"
+
+namespace egotwin::render {
+
+// Pixel of point p_C, or nothing when the model cannot see it (behind a
+// pinhole camera, or outside the fisheye's field of view).
+std::optional<Eigen::Vector2d> project(const twin::CameraDesc& camera, const Eigen::Vector3d& p_C);
+
+}  // namespace egotwin::render

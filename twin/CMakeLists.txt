@@ -1,0 +1,14 @@
+add_library(egotwin_twin
+  bullet_world.cc
+  kinematics.cc
+  mesh.cc
+  model_path.cc
+  robot_config.cc
+  robot_description.cc
+  robot_model.cc
+  urdf_loader.cc
+)
+target_include_directories(egotwin_twin PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(egotwin_twin
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM assimp::assimp yaml-cpp tinyxml2::tinyxml2)

@@ -1,0 +1,329 @@
+#include "twin/bullet_world.h"
+
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+static_assert(sizeof(btScalar) == sizeof(double), "egotwin links Bullet's double-precision build");
+
+namespace egotwin::twin {
+
+namespace {
+
+// Bullet needs positive mass and inertia on every moving body; links the
+// URDF leaves without inertia (Inspire's tips) get these.
+constexpr double kMinMass = 1e-4;      // kg
+constexpr double kMinInertia = 1e-9;   // kg m^2
+
+// The robot's links collide with the scene but not with each other here:
+// the collision audit checks self-contact on its own geometry.
+constexpr int kRobotGroup = 2;
+constexpr int kRobotMask = ~kRobotGroup;
+
+btVector3 bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btMatrix3x3 bt(const Eigen::Matrix3d& m) {
+  return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
+}
+btTransform bt(const Eigen::Isometry3d& X) {
+  return btTransform(bt(Eigen::Matrix3d(X.linear())), bt(Eigen::Vector3d(X.translation())));
+}
+btQuaternion btRotation(const Eigen::Matrix3d& R) {
+  btQuaternion q;
+  bt(R).getRotation(q);
+  return q;
+}
+Eigen::Isometry3d eig(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& b = T.getBasis();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
+  X.translation() = eig(T.getOrigin());
+  return X;
+}
+
+// The body frame Bullet uses for a link: at its centre of mass, along the
+// principal axes of inertia, in the link frame (X_LB), with the principal moments.
+struct Body {
+  Eigen::Isometry3d X_LB = Eigen::Isometry3d::Identity();
+  double mass = kMinMass;
+  Eigen::Vector3d inertia = Eigen::Vector3d::Constant(kMinInertia);
+};
+
+Body bodyOf(const Inertial& in) {
+  Body b;
+  if (!in.present || in.mass <= kMinMass) return b;
+  b.mass = in.mass;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(in.inertia);
+  Eigen::Matrix3d axes = eigen.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  b.X_LB = in.X_LCom;
+  b.X_LB.linear() = in.X_LCom.linear() * axes;
+  b.inertia = eigen.eigenvalues().cwiseMax(kMinInertia);
+  return b;
+}
+
+}  // namespace
+
+struct World::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btMultiBody* body = nullptr;
+  std::vector<Body> bodies;                // per link
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;     // per coordinate, null for followers
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;  // limits and gears
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::map<const TriangleMesh*, btConvexHullShape*> hulls;
+  std::vector<int> q_link;                 // coordinate -> Bullet link index
+
+  ~Impl() {
+    for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
+    for (auto& m : motors)
+      if (m) world.removeMultiBodyConstraint(m.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    if (body) {
+      world.removeMultiBody(body);
+      delete body;
+    }
+  }
+
+  btConvexHullShape* hull(const TriangleMesh& mesh) {
+    auto it = hulls.find(&mesh);
+    if (it != hulls.end()) return it->second;
+    auto shape = std::make_unique<btConvexHullShape>();
+    for (const auto& part : mesh.parts)
+      for (const auto& v : part.vertices) shape->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+    shape->recalcLocalAabb();
+    shape->optimizeConvexHull();
+    shape->setMargin(0);
+    auto* raw = shape.get();
+    shapes.push_back(std::move(shape));
+    hulls[&mesh] = raw;
+    return raw;
+  }
+
+  // Collision shape of a link in its body frame, or null when it has none.
+  btCollisionShape* linkShape(const std::vector<Geometry>& geometry, const Body& b) {
+    if (geometry.empty()) return nullptr;
+    auto compound = std::make_unique<btCompoundShape>();
+    const Eigen::Isometry3d X_BL = b.X_LB.inverse();
+    for (const auto& g : geometry) {
+      btCollisionShape* child = nullptr;
+      switch (g.kind) {
+        case GeometryKind::kMesh:
+          if (g.mesh) child = hull(*g.mesh);
+          break;
+        case GeometryKind::kBox:
+          shapes.push_back(std::make_unique<btBoxShape>(bt(Eigen::Vector3d(g.size / 2))));
+          child = shapes.back().get();
+          break;
+        case GeometryKind::kCylinder:
+          shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(g.size.x(), g.size.x(), g.size.z() / 2)));
+          child = shapes.back().get();
+          break;
+        case GeometryKind::kSphere:
+          shapes.push_back(std::make_unique<btSphereShape>(g.size.x()));
+          child = shapes.back().get();
+          break;
+      }
+      if (child) compound->addChildShape(bt(X_BL * g.X_LG), child);
+    }
+    if (compound->getNumChildShapes() == 0) return nullptr;
+    shapes.push_back(std::move(compound));
+    return shapes.back().get();
+  }
+
+  void updateTransforms() {
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    body->forwardKinematics(scratch_q, scratch_m);
+    body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+};
+
+World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
+    : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>()) {
+  const RobotModel& m = *model_;
+  if (options_.physics_hz <= 0 || options_.control_hz <= 0 || options_.control_hz > options_.physics_hz)
+    throw std::invalid_argument("World: need 0 < control_hz <= physics_hz");
+  Impl& w = *impl_;
+  const int nlinks = static_cast<int>(m.link_name.size());
+  for (const auto& in : m.link_inertial) w.bodies.push_back(bodyOf(in));
+
+  const Body& root = w.bodies[0];
+  w.body = new btMultiBody(nlinks - 1, root.mass, bt(root.inertia), /*fixedBase=*/true,
+                           /*canSleep=*/false);
+  w.body->setBaseWorldTransform(bt(root.X_LB));
+
+  for (int l = 1; l < nlinks; ++l) {
+    const int j = m.link_joint[l];
+    const Body& parent = w.bodies[m.link_parent[l]];
+    const Body& child = w.bodies[l];
+    // Child body in the parent body at q = 0, and the pieces Bullet wants.
+    const Eigen::Isometry3d X_PbCb = parent.X_LB.inverse() * m.joint_X_PJ[j] * child.X_LB;
+    const btQuaternion rot_parent_to_this = btRotation(X_PbCb.linear().transpose());
+    const Eigen::Vector3d pivot_in_parent = parent.X_LB.inverse() * m.joint_X_PJ[j].translation();
+    const Eigen::Matrix3d R_BL = child.X_LB.linear().transpose();
+    const Eigen::Vector3d pivot_to_com = R_BL * child.X_LB.translation();
+    const Eigen::Vector3d axis = R_BL * m.joint_axis[j];
+    const int b = l - 1, pb = m.link_parent[l] - 1;
+    switch (m.joint_type[j]) {
+      case JointType::kFixed:
+        w.body->setupFixed(b, child.mass, bt(child.inertia), pb, rot_parent_to_this,
+                           bt(pivot_in_parent), bt(pivot_to_com));
+        break;
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        w.body->setupRevolute(b, child.mass, bt(child.inertia), pb, rot_parent_to_this, bt(axis),
+                              bt(pivot_in_parent), bt(pivot_to_com), true);
+        break;
+      case JointType::kPrismatic:
+        w.body->setupPrismatic(b, child.mass, bt(child.inertia), pb, rot_parent_to_this, bt(axis),
+                               bt(pivot_in_parent), bt(pivot_to_com), true);
+        break;
+    }
+  }
+  w.body->finalizeMultiDof();
+  w.body->setLinearDamping(0);
+  w.body->setAngularDamping(0);
+  w.body->setHasSelfCollision(false);
+  w.world.addMultiBody(w.body);
+  w.world.setGravity(btVector3(0, 0, options_.gravity ? -9.81 : 0));
+  w.world.getSolverInfo().m_numIterations = options_.solver_iterations;
+
+  for (int l = 0; l < nlinks; ++l) {
+    btCollisionShape* shape = w.linkShape(m.link_collisions[l], w.bodies[l]);
+    if (!shape) continue;
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(w.body, l - 1);
+    collider->setCollisionShape(shape);
+    w.world.addCollisionObject(collider.get(), kRobotGroup, kRobotMask);
+    if (l == 0) w.body->setBaseCollider(collider.get());
+    else w.body->getLink(l - 1).m_collider = collider.get();
+    w.colliders.push_back(std::move(collider));
+  }
+
+  const double h = 1.0 / options_.physics_hz;
+  w.q_link.resize(m.nq);
+  w.motors.resize(m.nq);
+  for (int c = 0; c < m.nq; ++c) {
+    const int j = m.q_joint[c];
+    const int b = m.joint_child[j] - 1;
+    w.q_link[c] = b;
+    if (m.joint_type[j] != JointType::kContinuous) {
+      w.constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
+          w.body, b, m.q_lower[c], m.q_upper[c]));
+      w.world.addMultiBodyConstraint(w.constraints.back().get());
+    }
+    if (m.isMimic(c)) {
+      // Bullet's gear row holds q_this + ratio * q_other at the relative
+      // target: q = multiplier * q_leader + offset.
+      const int leader_b = m.joint_child[m.q_joint[m.q_mimic_leader[c]]] - 1;
+      auto gear = std::make_unique<btMultiBodyGearConstraint>(
+          w.body, b, w.body, leader_b, btVector3(0, 0, 0), btVector3(0, 0, 0),
+          btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+      gear->setGearRatio(-m.q_mimic_multiplier[c]);
+      gear->setRelativePositionTarget(m.q_mimic_offset[c]);
+      gear->setErp(0.2);
+      gear->setMaxAppliedImpulse(1e3);
+      w.world.addMultiBodyConstraint(gear.get());
+      w.constraints.push_back(std::move(gear));
+      continue;
+    }
+    const double effort = m.joint_effort[j] > 0 ? m.joint_effort[j] : options_.default_effort;
+    w.motors[c] = std::make_unique<btMultiBodyJointMotor>(w.body, b, 0, 0.0, effort * h);
+    w.world.addMultiBodyConstraint(w.motors[c].get());
+  }
+  reset(m.neutralConfiguration());
+}
+
+World::~World() = default;
+
+void World::reset(const Eigen::VectorXd& q) {
+  const RobotModel& m = *model_;
+  if (q.size() != m.nq) throw std::invalid_argument("World::reset: q has the wrong size");
+  for (int c = 0; c < m.nq; ++c) {
+    impl_->body->setJointPos(impl_->q_link[c], q[c]);
+    impl_->body->setJointVel(impl_->q_link[c], 0);
+  }
+  impl_->body->clearForcesAndTorques();
+  impl_->body->clearVelocities();
+  impl_->updateTransforms();
+  setTargets(q);
+  time_ = 0;
+}
+
+void World::setTargets(const Eigen::VectorXd& q_target) {
+  setTargets(q_target, Eigen::VectorXd::Zero(model_->nq));
+}
+
+void World::setTargets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target) {
+  const RobotModel& m = *model_;
+  if (q_target.size() != m.nq || qd_target.size() != m.nq)
+    throw std::invalid_argument("World::setTargets: targets have the wrong size");
+  if (!q_target.allFinite() || !qd_target.allFinite())
+    throw std::invalid_argument("World::setTargets: non-finite target");
+  for (int c = 0; c < m.nq; ++c) {
+    auto* motor = impl_->motors[c].get();
+    if (!motor) continue;
+    const double target = std::clamp(q_target[c], m.q_lower[c], m.q_upper[c]);
+    motor->setPositionTarget(target, options_.position_gain);
+    motor->setVelocityTarget(qd_target[c], options_.velocity_gain);
+  }
+}
+
+void World::step() {
+  const double h = 1.0 / options_.physics_hz;
+  impl_->world.stepSimulation(h, 0, h);
+  time_ += h;
+}
+
+void World::control(const Eigen::VectorXd& q_target) {
+  setTargets(q_target);
+  const int steps = std::max(1, static_cast<int>(std::lround(options_.physics_hz / options_.control_hz)));
+  for (int i = 0; i < steps; ++i) step();
+}
+
+RobotState World::state() const {
+  const RobotModel& m = *model_;
+  RobotState s{Eigen::VectorXd(m.nq), Eigen::VectorXd(m.nq)};
+  for (int c = 0; c < m.nq; ++c) {
+    s.q[c] = impl_->body->getJointPos(impl_->q_link[c]);
+    s.qd[c] = impl_->body->getJointVel(impl_->q_link[c]);
+  }
+  return s;
+}
+
+std::vector<Eigen::Isometry3d> World::linkPoses() const {
+  impl_->updateTransforms();
+  const int nlinks = static_cast<int>(model_->link_name.size());
+  std::vector<Eigen::Isometry3d> X_WL(nlinks);
+  X_WL[0] = eig(impl_->body->getBaseWorldTransform()) * impl_->bodies[0].X_LB.inverse();
+  for (int l = 1; l < nlinks; ++l)
+    X_WL[l] = eig(impl_->body->getLink(l - 1).m_cachedWorldTransform) * impl_->bodies[l].X_LB.inverse();
+  return X_WL;
+}
+
+}  // namespace egotwin::twin

@@ -1,0 +1,69 @@
+// The robot as a Bullet btMultiBody (Featherstone, fixed base, double
+// precision), under PD position control: a backend mirror of RobotState.
+//
+// Ports: in  RobotModel, joint targets (nq) at the control rate;
+//        out RobotState (q, qd) and link poses after each physics step.
+// Called by replay (and, later, the server's live stream). Bullet headers
+// stay in the .cc: no caller needs BT_USE_DOUBLE_PRECISION.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <vector>
+
+#include "twin/kinematics.h"
+#include "twin/robot_model.h"
+
+namespace egotwin::twin {
+
+struct WorldOptions {
+  double physics_hz = 1000;  // Bullet step rate
+  double control_hz = 100;   // target update rate of control()
+  bool gravity = true;       // -9.81 m/s^2 along the root link's z
+  // PD in Bullet's velocity-level motor form (as pybullet's POSITION_CONTROL):
+  // each step a joint is driven toward velocity
+  //   position_gain * (q* - q) / h + velocity_gain * (qd* - qd) + (1 - velocity_gain) * qd,
+  // h = 1/physics_hz, with at most effort * h of impulse. Dimensionless.
+  double position_gain = 0.1;
+  double velocity_gain = 1.0;
+  double default_effort = 20;  // N m or N, where the URDF gives none
+  int solver_iterations = 30;
+};
+
+class World {
+ public:
+  explicit World(std::shared_ptr<const RobotModel> model, WorldOptions options = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const RobotModel& model() const { return *model_; }
+  const WorldOptions& options() const { return options_; }
+
+  // Places the robot at q (mimic followers taken as given), at rest, with the
+  // PD targets set to q.
+  void reset(const Eigen::VectorXd& q);
+  // PD targets for every coordinate (rad or m); mimic followers' entries are
+  // ignored: gear constraints tie them to their leaders. qd_target defaults to 0.
+  void setTargets(const Eigen::VectorXd& q_target);
+  void setTargets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target);
+  // One physics step of 1/physics_hz.
+  void step();
+  // Sets the targets and runs one control period (physics_hz / control_hz steps).
+  void control(const Eigen::VectorXd& q_target);
+
+  RobotState state() const;
+  // Every link's URDF frame in the root link frame.
+  std::vector<Eigen::Isometry3d> linkPoses() const;
+  double time() const { return time_; }  // s since reset
+
+ private:
+  struct Impl;
+  std::shared_ptr<const RobotModel> model_;
+  WorldOptions options_;
+  std::unique_ptr<Impl> impl_;
+  double time_ = 0;
+};
+
+}  // namespace egotwin::twin

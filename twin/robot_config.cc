@@ -1,0 +1,247 @@
+#include "twin/robot_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "twin/errors.h"
+
+namespace fs = std::filesystem;
+
+namespace egotwin::twin {
+
+namespace {
+
+// A YAML node with the path that led to it, for messages.
+struct Field {
+  YAML::Node node;
+  std::string path;  // e.g. mounts[0].parent
+  const std::string& file;
+
+  std::string where() const {
+    const auto mark = node.Mark();
+    std::string s = "field '" + path + "'";
+    if (mark.line >= 0) s = "line " + std::to_string(mark.line + 1) + ": " + s;
+    return s;
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw ModelError(file, where(), what); }
+
+  Field operator[](const std::string& key) const {
+    return Field{node[key], path.empty() ? key : path + "." + key, file};
+  }
+  Field at(std::size_t i) const { return Field{node[i], path + "[" + std::to_string(i) + "]", file}; }
+  bool has(const std::string& key) const { return node.IsMap() && node[key].IsDefined(); }
+
+  void allowOnly(std::initializer_list<const char*> keys) const {
+    if (!node.IsMap()) fail("expected a mapping");
+    std::string valid;
+    for (const char* k : keys) valid += (valid.empty() ? "" : ", ") + std::string(k);
+    for (const auto& kv : node) {
+      const auto key = kv.first.as<std::string>();
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; }))
+        Field{kv.first, path.empty() ? key : path + "." + key, file}.fail(
+            "unknown key; valid keys are: " + valid);
+    }
+  }
+  std::string text() const {
+    if (!node.IsDefined()) fail("missing; expected a string");
+    if (!node.IsScalar()) fail("expected a string");
+    return node.as<std::string>();
+  }
+  double number() const {
+    if (!node.IsDefined()) fail("missing; expected a number");
+    double v;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) fail("expected a number");
+    if (!std::isfinite(v)) fail("expected a finite number");
+    return v;
+  }
+  double number(double fallback) const { return node.IsDefined() ? number() : fallback; }
+  std::vector<double> numbers(std::size_t n) const {
+    if (!node.IsSequence() || (n && node.size() != n))
+      fail("expected a list of " + (n ? std::to_string(n) + " " : std::string()) + "numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < node.size(); ++i) out.push_back(at(i).number());
+    return out;
+  }
+  std::vector<std::string> texts() const {
+    if (!node.IsSequence()) fail("expected a list of names");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < node.size(); ++i) out.push_back(at(i).text());
+    return out;
+  }
+};
+
+// xyz (m) and rpy (rad, fixed axes X then Y then Z, as in URDF).
+Eigen::Isometry3d pose(const Field& f) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (f.has("xyz")) {
+    const auto p = f["xyz"].numbers(3);
+    X.translation() << p[0], p[1], p[2];
+  }
+  if (f.has("rpy")) {
+    const auto r = f["rpy"].numbers(3);
+    X.linear() = (Eigen::AngleAxisd(r[2], Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(r[1], Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r[0], Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+  }
+  return X;
+}
+
+CameraDesc camera(const Field& f) {
+  f.allowOnly({"name", "parent", "xyz", "rpy", "model", "width", "height", "fx", "fy", "cx", "cy",
+               "distortion", "fov_deg", "note"});
+  CameraDesc c;
+  c.name = f["name"].text();
+  c.parent = f["parent"].text();
+  c.X_LC = pose(f);
+  const std::string model = f["model"].text();
+  if (model == "pinhole") c.model = CameraModel::kPinhole;
+  else if (model == "fisheye") c.model = CameraModel::kFisheye;
+  else f["model"].fail("expected pinhole or fisheye, got '" + model + "'");
+  c.width = static_cast<int>(f["width"].number());
+  c.height = static_cast<int>(f["height"].number());
+  if (c.width <= 0 || c.height <= 0) f["width"].fail("width and height must be positive");
+  c.fx = f["fx"].number();
+  c.fy = f["fy"].number();
+  c.cx = f["cx"].number();
+  c.cy = f["cy"].number();
+  if (c.fx <= 0 || c.fy <= 0) f["fx"].fail("fx and fy must be positive");
+  const std::size_t n = c.model == CameraModel::kPinhole ? 5 : 4;
+  c.distortion = f.has("distortion") ? f["distortion"].numbers(n) : std::vector<double>(n, 0.0);
+  c.fov_deg = f["fov_deg"].number(c.model == CameraModel::kFisheye ? 160.0 : 0.0);
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::string> listPresets(const std::string& presets_dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(presets_dir, ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolveRobotConfig(const std::string& name_or_path, const std::string& presets_dir) {
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return name_or_path;
+  const fs::path preset = fs::path(presets_dir) / (name_or_path + ".yaml");
+  if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(preset, ec))
+    return preset.string();
+  std::string names;
+  for (const auto& n : listPresets(presets_dir)) names += (names.empty() ? "" : ", ") + n;
+  throw ModelError(name_or_path, "", "no such robot config file or preset; presets are: " +
+                                         (names.empty() ? "(none in " + presets_dir + ")" : names));
+}
+
+RobotDescription loadRobotConfig(const std::string& path, const RobotConfigOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ModelError(path, "", "cannot open robot config");
+  } catch (const YAML::Exception& e) {
+    throw ModelError(path, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
+  }
+  const Field top{root, "", path};
+  top.allowOnly({"name", "description", "base", "remove", "mounts", "groups", "cameras", "frames"});
+
+  const Field base = top["base"];
+  base.allowOnly({"urdf"});
+  const auto& mp = options.urdf.model_path;
+  RobotDescription d = loadUrdf(mp.resolve(base["urdf"].text(), path, base["urdf"].where()),
+                                options.urdf);
+  d.name = top["name"].text();
+  d.sources.insert(d.sources.begin(), path);
+
+  if (top.has("remove")) {
+    const Field remove = top["remove"];
+    const auto links = remove.texts();
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      try {
+        d.removeSubtree(links[i]);
+      } catch (const ModelError& e) {
+        remove.at(i).fail(e.what());
+      }
+    }
+  }
+
+  if (top.has("mounts")) {
+    const Field mounts = top["mounts"];
+    if (!mounts.node.IsSequence()) mounts.fail("expected a list of mounts");
+    for (std::size_t i = 0; i < mounts.node.size(); ++i) {
+      const Field m = mounts.at(i);
+      m.allowOnly({"name", "urdf", "parent", "xyz", "rpy", "group", "note"});
+      RobotDescription hand =
+          loadUrdf(mp.resolve(m["urdf"].text(), path, m["urdf"].where()), options.urdf);
+      if (m.has("group")) {
+        auto& g = hand.groups[m["group"].text()];
+        for (const auto& j : hand.joints)
+          if (j.type != JointType::kFixed) g.push_back(j.name);
+      }
+      try {
+        d.attach(std::move(hand), m["parent"].text(), pose(m), m["name"].text());
+      } catch (const ModelError& e) {
+        m.fail(e.what());
+      }
+    }
+  }
+
+  if (top.has("groups")) {
+    const Field groups = top["groups"];
+    if (!groups.node.IsMap()) groups.fail("expected a mapping of group name to joint names");
+    for (const auto& kv : groups.node) {
+      const auto name = kv.first.as<std::string>();
+      const Field g = groups[name];
+      for (const auto& joint : g.texts()) {
+        const JointDesc* jd = d.findJoint(joint);
+        if (jd == nullptr) {
+          std::string valid;
+          for (const auto& j : d.joints)
+            if (j.type != JointType::kFixed) valid += (valid.empty() ? "" : ", ") + j.name;
+          g.fail("unknown joint '" + joint + "'; valid movable joints are: " + valid);
+        }
+        d.groups[name].push_back(joint);
+      }
+    }
+  }
+
+  auto requireLink = [&](const Field& f) {
+    const std::string link = f.text();
+    if (!d.findLink(link)) {
+      std::string valid;
+      for (const auto& l : d.links) valid += (valid.empty() ? "" : ", ") + l.name;
+      f.fail("unknown link '" + link + "'; valid links are: " + valid);
+    }
+    return link;
+  };
+  if (top.has("cameras")) {
+    const Field cams = top["cameras"];
+    if (!cams.node.IsSequence()) cams.fail("expected a list of cameras");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < cams.node.size(); ++i) {
+      const Field c = cams.at(i);
+      CameraDesc cam = camera(c);
+      requireLink(c["parent"]);
+      if (!names.insert(cam.name).second) c["name"].fail("camera '" + cam.name + "' declared twice");
+      d.cameras.push_back(std::move(cam));
+    }
+  }
+  if (top.has("frames")) {
+    const Field frames = top["frames"];
+    if (!frames.node.IsSequence()) frames.fail("expected a list of frames");
+    for (std::size_t i = 0; i < frames.node.size(); ++i) {
+      const Field f = frames.at(i);
+      f.allowOnly({"name", "parent", "xyz", "rpy", "note"});
+      d.frames.push_back(FrameDesc{f["name"].text(), requireLink(f["parent"]), pose(f)});
+    }
+  }
+  return d;
+}
+
+}  // namespace egotwin::twin

@@ -12,7 +12,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   # independent references for tests and benchmarks
-  liborocos-kdl-dev libkdl-parser-dev
+  liborocos-kdl-dev libkdl-parser-dev libtinyxml-dev
 )
 
 if [[ $(id -u) -ne 0 ]]; then

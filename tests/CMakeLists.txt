@@ -1,1 +1,38 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+include(GoogleTest)
 
+# Vendor models for tests: EGOTWIN_VENDOR_MODELS at run time, else the
+# shared/models folder beside the checkout.
+get_filename_component(EGOTWIN_DEFAULT_VENDOR_MODELS "${PROJECT_SOURCE_DIR}/../shared/models" ABSOLUTE)
+
+add_library(egotwin_test_support STATIC support/test_support.cc)
+target_link_libraries(egotwin_test_support PUBLIC egotwin_replay GTest::gtest)
+target_include_directories(egotwin_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(egotwin_test_support PRIVATE
+  EGOTWIN_DEFAULT_VENDOR_MODELS="${EGOTWIN_DEFAULT_VENDOR_MODELS}"
+  EGOTWIN_SOURCE_ASSETS="${EGOTWIN_SOURCE_ASSETS}"
+  EGOTWIN_BINARY="$<TARGET_FILE:egotwin>")
+
+add_executable(egotwin_tests
+  twin/urdf_loader_test.cc
+  twin/robot_config_test.cc
+  twin/kinematics_test.cc
+  twin/bullet_world_test.cc
+  retarget/xr_frames_test.cc
+  render/camera_projection_test.cc
+  replay/cli_test.cc
+)
+target_include_directories(egotwin_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(egotwin_tests PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
+  ${KDL_PARSER_LIBRARY} GTest::gtest_main)
+add_dependencies(egotwin_tests egotwin)
+gtest_discover_tests(egotwin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(egotwin-bench bench/egotwin_bench.cc)
+target_include_directories(egotwin-bench PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
+  ${KDL_PARSER_LIBRARY} CLI11::CLI11)
+set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -98,6 +98,10 @@ struct World::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::map<const TriangleMesh*, btConvexHullShape*> hulls;
   std::vector<int> q_link;                 // coordinate -> Bullet link index
+  KinematicsData kinematics;               // scratch for gravity compensation
+  Eigen::VectorXd q, tau;
+
+  explicit Impl(const RobotModel& m) : kinematics(m), q(m.nq), tau(m.nq) {}
 
   ~Impl() {
     for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
@@ -165,7 +169,7 @@ struct World::Impl {
 };
 
 World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
-    : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>()) {
+    : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>(*model_)) {
   const RobotModel& m = *model_;
   if (options_.physics_hz <= 0 || options_.control_hz <= 0 || options_.control_hz > options_.physics_hz)
     throw std::invalid_argument("World: need 0 < control_hz <= physics_hz");
@@ -254,6 +258,10 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
     }
     const double effort = m.joint_effort[j] > 0 ? m.joint_effort[j] : options_.default_effort;
     w.motors[c] = std::make_unique<btMultiBodyJointMotor>(w.body, b, 0, 0.0, effort * h);
+    // The motor never asks for more than the joint's rated speed: a far
+    // target is approached at that speed, not in one step.
+    const double speed = m.joint_velocity[j] > 0 ? m.joint_velocity[j] : options_.default_velocity;
+    w.motors[c]->setRhsClamp(speed);
     w.world.addMultiBodyConstraint(w.motors[c].get());
   }
   reset(m.neutralConfiguration());
@@ -296,8 +304,32 @@ void World::setTargets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& q
 
 void World::step() {
   const double h = 1.0 / options_.physics_hz;
+  if (options_.gravity && options_.gravity_compensation) compensateGravity();
   impl_->world.stepSimulation(h, 0, h);
   time_ += h;
+}
+
+void World::compensateGravity() {
+  const RobotModel& m = *model_;
+  Impl& w = *impl_;
+  for (int c = 0; c < m.nq; ++c) w.q[c] = w.body->getJointPos(w.q_link[c]);
+  forwardKinematics(m, w.q, w.kinematics);
+  const Eigen::Vector3d g(0, 0, -9.81);
+  w.tau.setZero();
+  for (std::size_t l = 1; l < m.link_name.size(); ++l) {
+    const Eigen::Vector3d weight = w.bodies[l].mass * g;
+    const Eigen::Vector3d p_com = w.kinematics.X_WL[l] * w.bodies[l].X_LB.translation();
+    for (int a = static_cast<int>(l); a > 0; a = m.link_parent[a]) {
+      const int j = m.link_joint[a];
+      const int c = m.joint_q[j];
+      if (c < 0) continue;
+      const Eigen::Vector3d axis = w.kinematics.X_WL[a].linear() * m.joint_axis[j];
+      w.tau[c] -= m.joint_type[j] == JointType::kPrismatic
+                      ? axis.dot(weight)
+                      : axis.cross(p_com - w.kinematics.X_WL[a].translation()).dot(weight);
+    }
+  }
+  for (int c = 0; c < m.nq; ++c) w.body->addJointTorque(w.q_link[c], w.tau[c]);
 }
 
 void World::control(const Eigen::VectorXd& q_target) {

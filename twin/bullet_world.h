@@ -21,13 +21,18 @@ struct WorldOptions {
   double physics_hz = 1000;  // Bullet step rate
   double control_hz = 100;   // target update rate of control()
   bool gravity = true;       // -9.81 m/s^2 along the root link's z
+  // Joint torques that cancel gravity at the current q, added each step, as
+  // the robot's own controllers do; the PD then only answers for motion.
+  bool gravity_compensation = true;
   // PD in Bullet's velocity-level motor form (as pybullet's POSITION_CONTROL):
   // each step a joint is driven toward velocity
   //   position_gain * (q* - q) / h + velocity_gain * (qd* - qd) + (1 - velocity_gain) * qd,
-  // h = 1/physics_hz, with at most effort * h of impulse. Dimensionless.
-  double position_gain = 0.1;
+  // h = 1/physics_hz, bounded by the joint's velocity limit, with at most
+  // effort * h of impulse per step. Dimensionless.
+  double position_gain = 0.05;
   double velocity_gain = 1.0;
-  double default_effort = 20;  // N m or N, where the URDF gives none
+  double default_effort = 20;    // N m or N, where the URDF gives none
+  double default_velocity = 5;   // rad/s or m/s, where the URDF gives none
   int solver_iterations = 30;
 };
 
@@ -60,6 +65,7 @@ class World {
 
  private:
   struct Impl;
+  void compensateGravity();
   std::shared_ptr<const RobotModel> model_;
   WorldOptions options_;
   std::unique_ptr<Impl> impl_;

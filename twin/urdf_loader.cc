@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,6 +88,29 @@ XmlIndex indexAndCheck(const std::string& xml, const std::string& path) {
       if (!index.link_line.count(link))
         throw ModelError(path, where("joint", name, line),
                          std::string(tag) + " link '" + link + "' is not declared");
+    }
+    // urdfdom rejects non-numbers without naming the line; say where.
+    for (const auto& [tag, attrs] : std::vector<std::pair<const char*, std::vector<const char*>>>{
+             {"limit", {"lower", "upper", "effort", "velocity"}},
+             {"origin", {"xyz", "rpy"}},
+             {"axis", {"xyz"}},
+             {"mimic", {"multiplier", "offset"}}}) {
+      const auto* t = e->FirstChildElement(tag);
+      if (t == nullptr) continue;
+      for (const char* attr : attrs) {
+        const char* value = t->Attribute(attr);
+        if (value == nullptr) continue;
+        std::istringstream in(value);
+        std::string token;
+        while (in >> token) {
+          char* end = nullptr;
+          const double v = std::strtod(token.c_str(), &end);
+          if (end == token.c_str() || *end != '\0' || !std::isfinite(v))
+            throw ModelError(path, where("joint", name, line),
+                             std::string("<") + tag + " " + attr + "=\"" + value +
+                                 "\">: expected finite numbers");
+        }
+      }
     }
     const std::string child = e->FirstChildElement("child")->Attribute("link");
     if (parent_of.count(child))

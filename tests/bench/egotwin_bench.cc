@@ -1,0 +1,113 @@
+// egotwin-bench NAME [--json]: every benchmark of the project, one program.
+// With --json it prints one object {"bench": NAME, "machine": {...}, ...}.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "tests/support/test_support.h"
+#include "twin/bullet_world.h"
+#include "twin/kinematics.h"
+#include "twin/robot_config.h"
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+json machine() {
+  std::string cpu;
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  return {{"cpu", cpu},
+          {"cores", std::thread::hardware_concurrency()},
+          {"compiler", std::string("g++ ") + __VERSION__},
+          {"bullet", "double precision"}};
+}
+
+// Median wall time of `fn` in microseconds over `reps` calls.
+double medianUs(int reps, const std::function<void()>& fn) {
+  std::vector<double> t(reps);
+  for (int i = 0; i < reps; ++i) {
+    const auto start = Clock::now();
+    fn();
+    t[i] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  }
+  std::nth_element(t.begin(), t.begin() + reps / 2, t.end());
+  return t[reps / 2];
+}
+
+std::shared_ptr<const egotwin::twin::RobotModel> loadPreset(const std::string& name) {
+  using namespace egotwin::twin;
+  RobotConfigOptions options;
+  options.urdf.model_path = ModelPath({egotwin::test::vendorModels()});
+  options.presets_dir = egotwin::test::assetsDir() + "/robots";
+  return compile(loadRobotConfig(resolveRobotConfig(name, options.presets_dir), options));
+}
+
+// load_ms.<preset>: config + URDFs + meshes read and compiled, median of 5.
+// world_ms.<preset>: the Bullet world built from the model (hulls included).
+// fk_us: FK of every link and frame of r1pro_tesollo; step_us: one 1 kHz
+// Bullet step of r1pro_tesollo under PD with gravity.
+json benchTwin() {
+  json out;
+  for (const std::string preset : {"r1pro_tesollo", "r1pro_inspire"}) {
+    out["load_ms"][preset] = medianUs(5, [&] { loadPreset(preset); }) / 1000;
+    const auto model = loadPreset(preset);
+    out["world_ms"][preset] = medianUs(3, [&] { egotwin::twin::World w(model); }) / 1000;
+  }
+  const auto model = loadPreset("r1pro_tesollo");
+  egotwin::twin::KinematicsData data(*model);
+  Eigen::VectorXd q = model->neutralConfiguration();
+  out["fk_us"] = medianUs(20000, [&] {
+    q[0] += 1e-9;  // keep the work from being hoisted
+    egotwin::twin::forwardKinematics(*model, q, data);
+  });
+  egotwin::twin::World world(model);
+  Eigen::VectorXd target = model->neutralConfiguration();
+  for (int c : model->groups.at("right_arm")) target[c] += 0.3;
+  world.setTargets(target);
+  for (int i = 0; i < 200; ++i) world.step();  // warm up
+  out["step_us"] = medianUs(2000, [&] { world.step(); });
+  out["links"] = model->link_name.size();
+  out["dof"] = model->nq;
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::map<std::string, std::function<json()>> benches = {{"twin", benchTwin}};
+  CLI::App app{"egotwin-bench: the project's benchmarks"};
+  std::string name;
+  bool as_json = false;
+  std::string names;
+  for (const auto& [n, f] : benches) names += (names.empty() ? "" : ", ") + n;
+  app.add_option("name", name, "benchmark: " + names)->required();
+  app.add_flag("--json", as_json, "print one JSON object");
+  CLI11_PARSE(app, argc, argv);
+  const auto it = benches.find(name);
+  if (it == benches.end()) {
+    std::cerr << "egotwin-bench: unknown benchmark '" << name << "'; choose one of " << names << "\n";
+    return 2;
+  }
+  if (egotwin::test::vendorModels().empty()) {
+    std::cerr << "egotwin-bench: vendor models not found: set EGOTWIN_VENDOR_MODELS\n";
+    return 1;
+  }
+  json result = it->second();
+  result["bench"] = name;
+  result["machine"] = machine();
+  std::cout << (as_json ? result.dump() : result.dump(2)) << "\n";
+  return 0;
+}

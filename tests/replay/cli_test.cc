@@ -1,0 +1,114 @@
+// The egotwin command line, run as a user runs it.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
+
+namespace egotwin {
+namespace {
+
+std::string egotwin(const std::string& args) {
+  return "EGOTWIN_MODEL_PATH='" + test::vendorModels() + "' '" + test::egotwinBinary() + "' " + args;
+}
+
+TEST(Cli, HelpListsTheCommands) {
+  std::string out;
+  ASSERT_EQ(test::run(egotwin("--help"), out), 0) << out;
+  EXPECT_NE(out.find("inspect"), std::string::npos);
+  EXPECT_NE(out.find("demo"), std::string::npos);
+  EXPECT_NE(test::run(egotwin("no-such-command"), out), 0);
+}
+
+TEST(Cli, InspectUrdfJson) {
+  EGOTWIN_REQUIRE_VENDOR();
+  std::string out;
+  const auto urdf = test::vendorFile("galaxea_r1pro/r1pro_placeholder_base.urdf");
+  ASSERT_EQ(test::run(egotwin("inspect --json --urdf '" + urdf + "'"), out), 0) << out;
+  const auto r = nlohmann::json::parse(out);
+  EXPECT_EQ(r["joints"].size(), 35u);
+  EXPECT_EQ(r["counts"]["revolute"], 21);
+  for (const char* key : {"name", "type", "parent", "child", "axis", "lower", "upper", "mimic"})
+    EXPECT_TRUE(r["joints"][0].contains(key)) << key;
+  EXPECT_TRUE(r["links"][0].contains("name"));
+  EXPECT_GE(r["sources"].size(), 30u);
+  // Continuous wheel joints have no limits; JSON says null.
+  for (const auto& j : r["joints"])
+    if (j["type"] == "continuous") EXPECT_TRUE(j["lower"].is_null());
+}
+
+TEST(Cli, InspectInspireMimic) {
+  EGOTWIN_REQUIRE_VENDOR();
+  std::string out;
+  const auto urdf = test::vendorFile("inspire_rh56_unitree/inspire_hand_right.urdf");
+  ASSERT_EQ(test::run(egotwin("inspect --json --urdf '" + urdf + "'"), out), 0) << out;
+  const auto r = nlohmann::json::parse(out);
+  int revolute = 0, mimic = 0;
+  for (const auto& j : r["joints"]) {
+    revolute += j["type"] == "revolute";
+    if (!j["mimic"].is_null()) {
+      ++mimic;
+      EXPECT_TRUE(j["mimic"].contains("multiplier"));
+    }
+  }
+  EXPECT_EQ(revolute, 12);
+  EXPECT_EQ(mimic, 6);
+}
+
+TEST(Cli, InspectPresetJson) {
+  EGOTWIN_REQUIRE_VENDOR();
+  std::string out;
+  ASSERT_EQ(test::run(egotwin("inspect --json --robot r1pro_tesollo"), out), 0) << out;
+  const auto r = nlohmann::json::parse(out);
+  EXPECT_EQ(r["groups"]["torso"], 4);
+  EXPECT_EQ(r["groups"]["left_arm"], 7);
+  EXPECT_EQ(r["groups"]["right_hand"], 20);
+  ASSERT_EQ(r["cameras"].size(), 3u);
+  EXPECT_EQ(r["cameras"][1]["model"], "fisheye");
+}
+
+TEST(Cli, MissingMeshFailsClearlyUnlessAllowed) {
+  EGOTWIN_REQUIRE_VENDOR();
+  std::string out;
+  const auto urdf = test::vendorFile("galaxea_r1pro/r1pro.urdf");
+  EXPECT_EQ(test::run(egotwin("inspect --urdf '" + urdf + "'"), out), 1);
+  EXPECT_NE(out.find("meshes/base_link.STL"), std::string::npos) << out;
+  EXPECT_NE(out.find("link 'base_link'"), std::string::npos) << out;
+  ASSERT_EQ(test::run(egotwin("inspect --json --allow-missing-meshes --urdf '" + urdf + "'"), out), 0) << out;
+  const auto r = nlohmann::json::parse(out);
+  EXPECT_EQ(r["joints"].size(), 35u);
+  EXPECT_EQ(r["warnings"].size(), 2u);
+}
+
+TEST(Cli, UnknownPresetIsAnError) {
+  std::string out;
+  EXPECT_EQ(test::run(egotwin("inspect --robot r1pro_nothing"), out), 1);
+  EXPECT_NE(out.find("presets are"), std::string::npos) << out;
+}
+
+TEST(Cli, AssetsFromTheEnvironment) {
+  EGOTWIN_REQUIRE_VENDOR();
+  test::TempDir dir;
+  std::filesystem::copy(test::assetsDir() + "/robots", dir.path() / "robots");
+  std::string out;
+  ASSERT_EQ(test::run("EGOTWIN_ASSETS='" + dir.path().string() + "' " + egotwin("inspect --robot r1pro_inspire"), out), 0) << out;
+  EXPECT_NE(test::run("EGOTWIN_ASSETS='" + (dir.path() / "none").string() + "' " + egotwin("inspect --robot r1pro_inspire"), out), 0);
+  EXPECT_NE(out.find("EGOTWIN_ASSETS"), std::string::npos) << out;
+}
+
+TEST(Cli, DemoWritesUnderOut) {
+  EGOTWIN_REQUIRE_VENDOR();
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::run(egotwin("demo --out '" + dir.path().string() + "'"), out), 0) << out;
+  for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
+    const auto file = dir.path() / (std::string(preset) + ".inspect.json");
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+  }
+  EXPECT_NE(out.find("robot r1pro_inspire"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace egotwin

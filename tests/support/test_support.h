@@ -1,0 +1,33 @@
+// Shared by the tests and the benchmark: where the vendor models are, and
+// loading them.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "twin/robot_model.h"
+
+namespace egotwin::test {
+
+// EGOTWIN_VENDOR_MODELS, else shared/models beside the checkout; "" when absent.
+std::string vendorModels();
+std::string vendorFile(const std::string& relative);  // "" when absent
+std::string assetsDir();
+std::string egotwinBinary();
+
+// Loads a URDF or a preset (through the vendor model path), cached per name.
+std::shared_ptr<const twin::RobotModel> vendorUrdf(const std::string& relative);
+std::shared_ptr<const twin::RobotModel> preset(const std::string& name);
+
+// Runs a command; returns its exit status and fills `output` with stdout+stderr.
+int run(const std::string& command, std::string& output);
+
+}  // namespace egotwin::test
+
+// Skips the test, with the reason, when the vendor models are not present.
+#define EGOTWIN_REQUIRE_VENDOR()                                                          \
+  do {                                                                                    \
+    if (::egotwin::test::vendorModels().empty())                                          \
+      GTEST_SKIP() << "vendor models not found: set EGOTWIN_VENDOR_MODELS to the folder " \
+                      "holding galaxea_r1pro/, tesollo_dg5f/ and inspire_rh56_unitree/";  \
+  } while (0)

@@ -1,0 +1,196 @@
+#include "twin/bullet_world.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/support/test_support.h"
+
+namespace egotwin::twin {
+namespace {
+
+// Uniform inside the limits, `margin` (a fraction of the range) away from them.
+Eigen::VectorXd randomInside(const RobotModel& m, std::mt19937& rng, double margin) {
+  Eigen::VectorXd q(m.nq);
+  for (int c = 0; c < m.nq; ++c) {
+    double lo = std::isfinite(m.q_lower[c]) ? m.q_lower[c] : -M_PI;
+    double hi = std::isfinite(m.q_upper[c]) ? m.q_upper[c] : M_PI;
+    const double pad = margin * (hi - lo);
+    q[c] = std::uniform_real_distribution<double>(lo + pad, hi - pad)(rng);
+  }
+  m.applyMimic(q);
+  return q;
+}
+
+std::vector<int> coordinates(const RobotModel& m, std::initializer_list<const char*> groups) {
+  std::vector<int> out;
+  for (const char* g : groups) out.insert(out.end(), m.groups.at(g).begin(), m.groups.at(g).end());
+  return out;
+}
+
+class BulletPoses : public ::testing::TestWithParam<const char*> {};
+
+// Link poses Bullet computes after reset() agree with our FK.
+TEST_P(BulletPoses, MatchForwardKinematics) {
+  EGOTWIN_REQUIRE_VENDOR();
+  const auto m = test::preset(GetParam());
+  World world(m);
+  KinematicsData data(*m);
+  std::mt19937 rng(11);
+  double worst_p = 0, worst_r = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd q = randomInside(*m, rng, 0);
+    world.reset(q);
+    forwardKinematics(*m, q, data);
+    const auto poses = world.linkPoses();
+    for (std::size_t l = 0; l < poses.size(); ++l) {
+      worst_p = std::max(worst_p, (poses[l].translation() - data.X_WL[l].translation()).norm());
+      worst_r = std::max(worst_r, Eigen::AngleAxisd(poses[l].linear().transpose() * data.X_WL[l].linear()).angle());
+    }
+    EXPECT_LT((world.state().q - q).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  EXPECT_LT(worst_p, 1e-6);
+  EXPECT_LT(worst_r, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, BulletPoses, ::testing::Values("r1pro_tesollo", "r1pro_inspire"));
+
+struct Tracking {
+  double settled_error = 0;  // rad, after the step has settled
+  std::string worst_joint;   // where settled_error is
+  std::string limit_joint;   // where limit_excess is
+  double sine_error = 0;     // rad, during the sine
+  double limit_excess = 0;   // rad, beyond any joint limit
+  double mimic_settled = 0;  // rad, follower vs multiplier * leader + offset
+  double mimic_sine = 0;
+};
+
+double mimicError(const RobotModel& m, const Eigen::VectorXd& q) {
+  double e = 0;
+  for (int c = 0; c < m.nq; ++c)
+    if (m.isMimic(c))
+      e = std::max(e, std::abs(q[c] - (m.q_mimic_multiplier[c] * q[m.q_mimic_leader[c]] + m.q_mimic_offset[c])));
+  return e;
+}
+
+// How far the worst coordinate is past a limit (0 when inside), and which.
+double limitExcess(const RobotModel& m, const Eigen::VectorXd& q, std::string* joint = nullptr) {
+  double worst = 0;
+  for (int c = 0; c < m.nq; ++c) {
+    const double e = std::max(m.q_lower[c] - q[c], q[c] - m.q_upper[c]);
+    if (e > worst) {
+      worst = e;
+      if (joint) *joint = m.joint_name[m.q_joint[c]];
+    }
+  }
+  return worst;
+}
+
+// A step to a random pose, held until it settles, then a 0.5 Hz, 0.15 rad sine around it for
+// 2 s, with gravity, on the arm and hand joints (torso held).
+Tracking track(const std::shared_ptr<const RobotModel>& m, std::uint32_t seed) {
+  World world(m);
+  std::mt19937 rng(seed);
+  const Eigen::VectorXd q0 = m->neutralConfiguration();
+  Eigen::VectorXd goal = q0;
+  const Eigen::VectorXd random = randomInside(*m, rng, 0.15);
+  const auto moving = coordinates(*m, {"left_arm", "right_arm", "left_hand", "right_hand"});
+  for (int c : moving) goal[c] = random[c];
+  m->applyMimic(goal);
+  world.reset(q0);
+
+  Tracking t;
+  int worst = 0;
+  auto tracked = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& target) {
+    double e = 0;
+    for (int c : moving)
+      if (!m->isMimic(c) && std::abs(q[c] - target[c]) > e) {
+        e = std::abs(q[c] - target[c]);
+        worst = c;
+      }
+    return e;
+  };
+  const int per_second = static_cast<int>(world.options().physics_hz);
+  // Long enough for the slowest joint to cover its step at its rated speed,
+  // plus half a second to settle.
+  double travel_s = 0;
+  for (int c : moving) {
+    const double speed = m->joint_velocity[m->q_joint[c]];
+    if (speed > 0) travel_s = std::max(travel_s, std::abs(goal[c] - q0[c]) / speed);
+  }
+  world.setTargets(goal);
+  for (int i = 0; i < static_cast<int>((travel_s + 0.5) * per_second); ++i) {
+    world.step();
+    t.limit_excess = std::max(t.limit_excess, limitExcess(*m, world.state().q, &t.limit_joint));
+  }
+  const auto settled = world.state();
+  t.settled_error = tracked(settled.q, goal);
+  t.worst_joint = m->joint_name[m->q_joint[worst]];
+  t.mimic_settled = mimicError(*m, settled.q);
+
+  const double amplitude = 0.15, omega = 2 * M_PI * 0.5;
+  Eigen::VectorXd target(m->nq), velocity(m->nq);
+  for (int i = 1; i <= 2 * per_second; ++i) {
+    const double time = static_cast<double>(i) / per_second;
+    target = goal;
+    velocity.setZero();
+    for (int c : moving) {
+      if (m->isMimic(c)) continue;
+      // Keep the sine inside the limits.
+      const double a = std::min({amplitude, goal[c] - m->q_lower[c], m->q_upper[c] - goal[c]});
+      target[c] = goal[c] + a * std::sin(omega * time);
+      velocity[c] = a * omega * std::cos(omega * time);
+    }
+    m->applyMimic(target);
+    world.setTargets(target, velocity);
+    world.step();
+    const auto s = world.state();
+    t.sine_error = std::max(t.sine_error, tracked(s.q, target));
+    t.mimic_sine = std::max(t.mimic_sine, mimicError(*m, s.q));
+    t.limit_excess = std::max(t.limit_excess, limitExcess(*m, s.q, &t.limit_joint));
+  }
+  return t;
+}
+
+// The tracking errors docs/physics.md documents: 5 mrad settled, 20 mrad
+// during the sine. Limits hold to 1 mrad on the DG-5F; on the Inspire the
+// thumb's pitch leader overshoots its limit under the gear coupling by up to
+// 0.08 rad (docs/physics.md, open), bounded here so that it cannot grow unseen.
+TEST(BulletWorld, PdTracksStepAndSineOnArmsAndHands) {
+  EGOTWIN_REQUIRE_VENDOR();
+  for (const auto& [preset, limit_bound] : {std::pair{"r1pro_tesollo", 1e-3}, std::pair{"r1pro_inspire", 0.1}}) {
+    const auto t = track(test::preset(preset), 5);
+    EXPECT_LT(t.settled_error, 5e-3) << preset << " " << t.worst_joint;
+    EXPECT_LT(t.sine_error, 2e-2) << preset;
+    EXPECT_LT(t.limit_excess, limit_bound) << preset << " " << t.limit_joint;
+    RecordProperty(std::string(preset) + "_settled_rad", std::to_string(t.settled_error));
+    RecordProperty(std::string(preset) + "_sine_rad", std::to_string(t.sine_error));
+  }
+}
+
+TEST(BulletWorld, MimicJointsFollowTheirLeaders) {
+  EGOTWIN_REQUIRE_VENDOR();
+  const auto t = track(test::preset("r1pro_inspire"), 9);
+  EXPECT_LT(t.mimic_settled, 1e-3);
+  EXPECT_LT(t.mimic_sine, 1e-2);
+}
+
+TEST(BulletWorld, ControlRunsOneControlPeriod) {
+  EGOTWIN_REQUIRE_VENDOR();
+  WorldOptions options;
+  options.control_hz = 50;
+  World world(test::preset("r1pro_inspire"), options);
+  world.control(world.model().neutralConfiguration());
+  EXPECT_NEAR(world.time(), 0.02, 1e-12);
+}
+
+TEST(BulletWorld, RejectsNonFiniteTargets) {
+  EGOTWIN_REQUIRE_VENDOR();
+  World world(test::preset("r1pro_inspire"));
+  Eigen::VectorXd q = world.model().neutralConfiguration();
+  q[0] = std::nan("");
+  EXPECT_THROW(world.setTargets(q), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace egotwin::twin

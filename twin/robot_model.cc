@@ -10,8 +10,7 @@ namespace egotwin::twin {
 
 namespace {
 
-template <class Map>
-std::string validNames(const Map& index, const std::vector<std::string>& names) {
+std::string validNames(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
@@ -22,7 +21,7 @@ int lookup(const std::unordered_map<std::string, int>& index, const std::vector<
   auto it = index.find(name);
   if (it != index.end()) return it->second;
   throw std::invalid_argument("robot '" + robot + "' has no " + kind + " '" + name +
-                              "'; valid " + kind + "s are: " + validNames(index, names));
+                              "'; valid " + kind + "s are: " + validNames(names));
 }
 
 }  // namespace
@@ -179,7 +178,7 @@ std::shared_ptr<const RobotModel> compile(const RobotDescription& d) {
     if (link < 0)
       throw ModelError(file, "frame '" + name + "'",
                        "parent link '" + parent + "' does not exist; valid links are: " +
-                           validNames(m->link_index, m->link_name));
+                           validNames(m->link_name));
     m->frame_index[name] = static_cast<int>(m->frame_name.size());
     m->frame_name.push_back(name);
     m->frame_link.push_back(link);
@@ -200,7 +199,7 @@ std::shared_ptr<const RobotModel> compile(const RobotDescription& d) {
       if (j < 0)
         throw ModelError(file, "group '" + group + "'",
                          "names unknown joint '" + n + "'; valid joints are: " +
-                             validNames(m->joint_index, m->joint_name));
+                             validNames(m->joint_name));
       if (m->joint_q[j] >= 0) coords.push_back(m->joint_q[j]);
     }
   }

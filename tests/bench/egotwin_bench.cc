@@ -14,7 +14,6 @@
 #include "tests/support/test_support.h"
 #include "twin/bullet_world.h"
 #include "twin/kinematics.h"
-#include "twin/robot_config.h"
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
@@ -47,14 +46,6 @@ double medianUs(int reps, const std::function<void()>& fn) {
   return t[reps / 2];
 }
 
-std::shared_ptr<const egotwin::twin::RobotModel> loadPreset(const std::string& name) {
-  using namespace egotwin::twin;
-  RobotConfigOptions options;
-  options.urdf.model_path = ModelPath({egotwin::test::vendorModels()});
-  options.presets_dir = egotwin::test::assetsDir() + "/robots";
-  return compile(loadRobotConfig(resolveRobotConfig(name, options.presets_dir), options));
-}
-
 // load_ms.<preset>: config + URDFs + meshes read and compiled, median of 5.
 // world_ms.<preset>: the Bullet world built from the model (hulls included).
 // fk_us: FK of every link and frame of r1pro_tesollo; step_us: one 1 kHz
@@ -62,11 +53,11 @@ std::shared_ptr<const egotwin::twin::RobotModel> loadPreset(const std::string& n
 json benchTwin() {
   json out;
   for (const std::string preset : {"r1pro_tesollo", "r1pro_inspire"}) {
-    out["load_ms"][preset] = medianUs(5, [&] { loadPreset(preset); }) / 1000;
-    const auto model = loadPreset(preset);
+    out["load_ms"][preset] = medianUs(5, [&] { egotwin::test::loadPreset(preset); }) / 1000;
+    const auto model = egotwin::test::loadPreset(preset);
     out["world_ms"][preset] = medianUs(3, [&] { egotwin::twin::World w(model); }) / 1000;
   }
-  const auto model = loadPreset("r1pro_tesollo");
+  const auto model = egotwin::test::loadPreset("r1pro_tesollo");
   egotwin::twin::KinematicsData data(*model);
   Eigen::VectorXd q = model->neutralConfiguration();
   out["fk_us"] = medianUs(20000, [&] {

@@ -1,5 +1,6 @@
 #include "tests/support/test_support.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -45,14 +46,28 @@ std::shared_ptr<const twin::RobotModel> vendorUrdf(const std::string& relative) 
 std::shared_ptr<const twin::RobotModel> preset(const std::string& name) {
   static std::map<std::string, std::shared_ptr<const twin::RobotModel>> cache;
   auto& slot = cache[name];
-  if (!slot) {
-    twin::RobotConfigOptions options;
-    options.urdf.model_path = twin::ModelPath({vendorModels()});
-    options.presets_dir = assetsDir() + "/robots";
-    slot = twin::compile(
-        twin::loadRobotConfig(twin::resolveRobotConfig(name, options.presets_dir), options));
-  }
+  if (!slot) slot = loadPreset(name);
   return slot;
+}
+
+std::shared_ptr<const twin::RobotModel> loadPreset(const std::string& name) {
+  twin::RobotConfigOptions options;
+  options.urdf.model_path = twin::ModelPath({vendorModels()});
+  options.presets_dir = assetsDir() + "/robots";
+  return twin::compile(
+      twin::loadRobotConfig(twin::resolveRobotConfig(name, options.presets_dir), options));
+}
+
+Eigen::VectorXd randomConfiguration(const twin::RobotModel& m, std::mt19937& rng, double margin) {
+  Eigen::VectorXd q(m.nq);
+  for (int c = 0; c < m.nq; ++c) {
+    const double lo = std::isfinite(m.q_lower[c]) ? m.q_lower[c] : -M_PI;
+    const double hi = std::isfinite(m.q_upper[c]) ? m.q_upper[c] : M_PI;
+    const double pad = margin * (hi - lo);
+    q[c] = std::uniform_real_distribution<double>(lo + pad, hi - pad)(rng);
+  }
+  m.applyMimic(q);
+  return q;
 }
 
 int run(const std::string& command, std::string& output) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <random>
 #include <string>
 
 #include "twin/robot_model.h"
@@ -18,6 +19,12 @@ std::string egotwinBinary();
 // Loads a URDF or a preset (through the vendor model path), cached per name.
 std::shared_ptr<const twin::RobotModel> vendorUrdf(const std::string& relative);
 std::shared_ptr<const twin::RobotModel> preset(const std::string& name);
+// The same preset, read and compiled afresh (for timing the load).
+std::shared_ptr<const twin::RobotModel> loadPreset(const std::string& name);
+
+// Uniform inside the limits, `margin` (a fraction of each range) away from
+// them; continuous joints in [-pi, pi]; mimic followers set from their leaders.
+Eigen::VectorXd randomConfiguration(const twin::RobotModel& m, std::mt19937& rng, double margin = 0);
 
 // Runs a command; returns its exit status and fills `output` with stdout+stderr.
 int run(const std::string& command, std::string& output);

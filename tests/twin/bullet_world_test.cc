@@ -9,19 +9,6 @@
 namespace egotwin::twin {
 namespace {
 
-// Uniform inside the limits, `margin` (a fraction of the range) away from them.
-Eigen::VectorXd randomInside(const RobotModel& m, std::mt19937& rng, double margin) {
-  Eigen::VectorXd q(m.nq);
-  for (int c = 0; c < m.nq; ++c) {
-    double lo = std::isfinite(m.q_lower[c]) ? m.q_lower[c] : -M_PI;
-    double hi = std::isfinite(m.q_upper[c]) ? m.q_upper[c] : M_PI;
-    const double pad = margin * (hi - lo);
-    q[c] = std::uniform_real_distribution<double>(lo + pad, hi - pad)(rng);
-  }
-  m.applyMimic(q);
-  return q;
-}
-
 std::vector<int> coordinates(const RobotModel& m, std::initializer_list<const char*> groups) {
   std::vector<int> out;
   for (const char* g : groups) out.insert(out.end(), m.groups.at(g).begin(), m.groups.at(g).end());
@@ -39,7 +26,7 @@ TEST_P(BulletPoses, MatchForwardKinematics) {
   std::mt19937 rng(11);
   double worst_p = 0, worst_r = 0;
   for (int trial = 0; trial < 50; ++trial) {
-    const Eigen::VectorXd q = randomInside(*m, rng, 0);
+    const Eigen::VectorXd q = test::randomConfiguration(*m, rng);
     world.reset(q);
     forwardKinematics(*m, q, data);
     const auto poses = world.linkPoses();
@@ -93,7 +80,7 @@ Tracking track(const std::shared_ptr<const RobotModel>& m, std::uint32_t seed) {
   std::mt19937 rng(seed);
   const Eigen::VectorXd q0 = m->neutralConfiguration();
   Eigen::VectorXd goal = q0;
-  const Eigen::VectorXd random = randomInside(*m, rng, 0.15);
+  const Eigen::VectorXd random = test::randomConfiguration(*m, rng, 0.15);
   const auto moving = coordinates(*m, {"left_arm", "right_arm", "left_hand", "right_hand"});
   for (int c : moving) goal[c] = random[c];
   m->applyMimic(goal);

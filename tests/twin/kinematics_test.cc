@@ -11,19 +11,6 @@
 namespace egotwin::twin {
 namespace {
 
-// A configuration uniform in the limits (continuous joints in [-pi, pi]),
-// mimic followers set from their leaders.
-Eigen::VectorXd randomConfiguration(const RobotModel& m, std::mt19937& rng) {
-  Eigen::VectorXd q(m.nq);
-  for (int c = 0; c < m.nq; ++c) {
-    const double lo = std::isfinite(m.q_lower[c]) ? m.q_lower[c] : -M_PI;
-    const double hi = std::isfinite(m.q_upper[c]) ? m.q_upper[c] : M_PI;
-    q[c] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  m.applyMimic(q);
-  return q;
-}
-
 double rotationError(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }
@@ -52,7 +39,7 @@ TEST_P(KdlReference, ForwardKinematicsOfEveryLinkMatchesKdl) {
   KDL::JntArray q_kdl(tree.getNrOfJoints());
   double worst_p = 0, worst_r = 0;
   for (int trial = 0; trial < 1000; ++trial) {
-    const Eigen::VectorXd q = randomConfiguration(*m, rng);
+    const Eigen::VectorXd q = test::randomConfiguration(*m, rng);
     for (int c = 0; c < m->nq; ++c) q_kdl(kdl_index[c]) = q[c];
     forwardKinematics(*m, q, data);
     for (std::size_t l = 1; l < m->link_name.size(); ++l) {
@@ -87,7 +74,7 @@ TEST(Kinematics, FrameJacobiansMatchFiniteDifferences) {
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;
   const double h = 1e-6;
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::VectorXd q = randomConfiguration(*m, rng);
+    const Eigen::VectorXd q = test::randomConfiguration(*m, rng);
     forwardKinematics(*m, q, data);
     for (std::size_t f = 0; f < m->frame_name.size(); ++f) {
       frameJacobian(*m, data, static_cast<int>(f), J);

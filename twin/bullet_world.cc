@@ -160,6 +160,27 @@ struct World::Impl {
     return shapes.back().get();
   }
 
+  // Bullet's limit rows are velocity-level and solved by projected
+  // Gauss-Seidel with a fixed iteration count: when a heavy arm jerks a hand
+  // whose links weigh grams (Inspire), 30 iterations leave the finger rows
+  // unconverged and a finger passes its stop by a tenth of a radian. So after
+  // each step a coordinate past a limit is put back on it and its outward
+  // velocity removed: an inelastic stop, as the real joint's hard stop is.
+  void enforceLimits(const RobotModel& m) {
+    for (int c = 0; c < m.nq; ++c) {
+      if (m.joint_type[m.q_joint[c]] == JointType::kContinuous) continue;
+      const int b = q_link[c];
+      const double q = body->getJointPos(b), qd = body->getJointVel(b);
+      if (q < m.q_lower[c]) {
+        body->setJointPos(b, m.q_lower[c]);
+        if (qd < 0) body->setJointVel(b, 0);
+      } else if (q > m.q_upper[c]) {
+        body->setJointPos(b, m.q_upper[c]);
+        if (qd > 0) body->setJointVel(b, 0);
+      }
+    }
+  }
+
   void updateTransforms() {
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_m;
@@ -306,6 +327,7 @@ void World::step() {
   const double h = 1.0 / options_.physics_hz;
   if (options_.gravity && options_.gravity_compensation) compensateGravity();
   impl_->world.stepSimulation(h, 0, h);
+  impl_->enforceLimits(*model_);
   time_ += h;
 }
 

@@ -140,16 +140,14 @@ Tracking track(const std::shared_ptr<const RobotModel>& m, std::uint32_t seed) {
 }
 
 // The tracking errors docs/physics.md documents: 5 mrad settled, 20 mrad
-// during the sine. Limits hold to 1 mrad on the DG-5F; on the Inspire the
-// thumb's pitch leader overshoots its limit under the gear coupling by up to
-// 0.08 rad (docs/physics.md, open), bounded here so that it cannot grow unseen.
+// during the sine; no coordinate ever past a limit.
 TEST(BulletWorld, PdTracksStepAndSineOnArmsAndHands) {
   EGOTWIN_REQUIRE_VENDOR();
-  for (const auto& [preset, limit_bound] : {std::pair{"r1pro_tesollo", 1e-3}, std::pair{"r1pro_inspire", 0.1}}) {
+  for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
     const auto t = track(test::preset(preset), 5);
     EXPECT_LT(t.settled_error, 5e-3) << preset << " " << t.worst_joint;
     EXPECT_LT(t.sine_error, 2e-2) << preset;
-    EXPECT_LT(t.limit_excess, limit_bound) << preset << " " << t.limit_joint;
+    EXPECT_LE(t.limit_excess, 1e-12) << preset << " " << t.limit_joint;
     RecordProperty(std::string(preset) + "_settled_rad", std::to_string(t.settled_error));
     RecordProperty(std::string(preset) + "_sine_rad", std::to_string(t.sine_error));
   }

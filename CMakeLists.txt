@@ -46,3 +46,7 @@ if(EGOTWIN_BUILD_TESTS)
 endif()
 
 install(DIRECTORY assets/ DESTINATION ${EGOTWIN_INSTALL_ASSETS})
+
+# Writes assets/models/ from the vendor URDFs (docs/models.md); not installed.
+add_executable(egotwin-derive-model scripts/derive_model.cc)
+target_link_libraries(egotwin-derive-model PRIVATE egotwin_twin CLI11::CLI11)

@@ -17,12 +17,20 @@ using egotwin::replay::RobotRequest;
 
 namespace {
 
+void addModelSourceOption(CLI::App* cmd, std::string& source) {
+  cmd->add_option("--model-source", source,
+                  "embedded (the models in assets/models, the default) or vendor (the vendor URDFs, "
+                  "found on the model path); overrides the robot config's model_source")
+      ->check(CLI::IsMember({"embedded", "vendor"}));
+}
+
 void addModelOptions(CLI::App* cmd, RobotRequest& r) {
   cmd->add_option("--model-path", r.model_path,
                   "folder searched for package:// files (repeatable; after it EGOTWIN_MODEL_PATH, "
                   "ROS_PACKAGE_PATH, and the folders beside the URDF)");
   cmd->add_flag("--allow-missing-meshes", r.allow_missing_meshes,
                 "load links whose mesh files are missing without that geometry, with a warning");
+  addModelSourceOption(cmd, r.model_source);
 }
 
 struct InspectArgs {
@@ -40,6 +48,7 @@ int runInspect(const InspectArgs& a) {
 struct DemoArgs {
   std::string out = "egotwin-demo";
   std::vector<std::string> model_path;
+  std::string model_source;
 };
 
 // Loads both presets, reports them as `inspect` does, and holds each in the
@@ -49,6 +58,7 @@ int runDemo(const DemoArgs& a) {
     RobotRequest request;
     request.robot = preset;
     request.model_path = a.model_path;
+    request.model_source = a.model_source;
     const auto model = egotwin::replay::loadRobot(request);
     const auto report = egotwin::replay::inspectReport(*model);
     std::cout << egotwin::replay::inspectText(report);
@@ -93,6 +103,7 @@ int main(int argc, char** argv) {
   auto* demo_cmd = app.add_subcommand("demo", "load both presets, report and simulate them, write under --out");
   demo_cmd->add_option("--out", demo.out, "output folder")->capture_default_str();
   demo_cmd->add_option("--model-path", demo.model_path, "folder searched for package:// files (repeatable)");
+  addModelSourceOption(demo_cmd, demo.model_source);
   demo_cmd->callback([&] { command = [&] { return runDemo(demo); }; });
 
   try {

@@ -14,6 +14,7 @@ struct RobotRequest {
   std::string urdf;   // a bare URDF path
   std::vector<std::string> model_path;  // --model-path folders
   bool allow_missing_meshes = false;
+  std::string model_source;  // "embedded" or "vendor"; empty: as the config says
 };
 
 std::shared_ptr<const twin::RobotModel> loadRobot(const RobotRequest& request);

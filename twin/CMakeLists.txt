@@ -6,6 +6,7 @@ add_library(egotwin_twin
   robot_config.cc
   robot_description.cc
   robot_model.cc
+  self_collision.cc
   urdf_loader.cc
 )
 target_include_directories(egotwin_twin PUBLIC ${PROJECT_SOURCE_DIR})

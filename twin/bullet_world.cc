@@ -238,6 +238,7 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
   w.world.addMultiBody(w.body);
   w.world.setGravity(btVector3(0, 0, options_.gravity ? -9.81 : 0));
   w.world.getSolverInfo().m_numIterations = options_.solver_iterations;
+  w.world.getSolverInfo().m_leastSquaresResidualThreshold = options_.solver_residual;
 
   for (int l = 0; l < nlinks; ++l) {
     btCollisionShape* shape = w.linkShape(m.link_collisions[l], w.bodies[l]);

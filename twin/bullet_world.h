@@ -33,7 +33,11 @@ struct WorldOptions {
   double velocity_gain = 1.0;
   double default_effort = 20;    // N m or N, where the URDF gives none
   double default_velocity = 5;   // rad/s or m/s, where the URDF gives none
-  int solver_iterations = 30;
+  // The constraint solver's sweeps per step: at most solver_iterations,
+  // fewer once the squared residual falls below solver_residual. Mimic
+  // gears need the iterations while an arm swings (docs/physics.md).
+  int solver_iterations = 100;
+  double solver_residual = 1e-8;
 };
 
 class World {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <stdexcept>
 
 #include "twin/errors.h"
 
@@ -116,7 +117,26 @@ CameraDesc camera(const Field& f) {
   return c;
 }
 
+// A field given once or per model source ({embedded: ..., vendor: ...}):
+// the entry for `source`, or an undefined field when a per-source map has
+// none (callers that need one then fail with the field's path).
+Field bySource(const Field& f, ModelSource source) {
+  if (!f.node.IsMap() || !(f.node["embedded"].IsDefined() || f.node["vendor"].IsDefined())) return f;
+  f.allowOnly({"embedded", "vendor"});
+  return f[toString(source)];
+}
+
 }  // namespace
+
+const char* toString(ModelSource source) {
+  return source == ModelSource::kVendor ? "vendor" : "embedded";
+}
+
+ModelSource parseModelSource(const std::string& text) {
+  if (text == "embedded") return ModelSource::kEmbedded;
+  if (text == "vendor") return ModelSource::kVendor;
+  throw std::invalid_argument("unknown model source '" + text + "'; valid: embedded, vendor");
+}
 
 std::vector<std::string> listPresets(const std::string& presets_dir) {
   std::vector<std::string> names;
@@ -149,18 +169,32 @@ RobotDescription loadRobotConfig(const std::string& path, const RobotConfigOptio
     throw ModelError(path, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
   }
   const Field top{root, "", path};
-  top.allowOnly({"name", "description", "base", "remove", "mounts", "groups", "cameras", "frames"});
+  top.allowOnly({"name", "description", "model_source", "base", "remove", "mounts", "groups",
+                 "cameras", "frames"});
+  ModelSource source = ModelSource::kEmbedded;
+  if (options.model_source) {
+    source = *options.model_source;
+  } else if (top.has("model_source")) {
+    try {
+      source = parseModelSource(top["model_source"].text());
+    } catch (const std::invalid_argument& e) {
+      top["model_source"].fail(e.what());
+    }
+  }
 
+  const auto& mp = options.urdf.model_path;
+  auto urdfOf = [&](const Field& owner) {
+    const Field urdf = bySource(owner["urdf"], source);
+    return loadUrdf(mp.resolve(urdf.text(), path, urdf.where()), options.urdf);
+  };
   const Field base = top["base"];
   base.allowOnly({"urdf"});
-  const auto& mp = options.urdf.model_path;
-  RobotDescription d = loadUrdf(mp.resolve(base["urdf"].text(), path, base["urdf"].where()),
-                                options.urdf);
+  RobotDescription d = urdfOf(base);
   d.name = top["name"].text();
   d.sources.insert(d.sources.begin(), path);
 
-  if (top.has("remove")) {
-    const Field remove = top["remove"];
+  if (top.has("remove") && bySource(top["remove"], source).node.IsDefined()) {
+    const Field remove = bySource(top["remove"], source);
     const auto links = remove.texts();
     for (std::size_t i = 0; i < links.size(); ++i) {
       try {
@@ -177,8 +211,7 @@ RobotDescription loadRobotConfig(const std::string& path, const RobotConfigOptio
     for (std::size_t i = 0; i < mounts.node.size(); ++i) {
       const Field m = mounts.at(i);
       m.allowOnly({"name", "urdf", "parent", "xyz", "rpy", "group", "note"});
-      RobotDescription hand =
-          loadUrdf(mp.resolve(m["urdf"].text(), path, m["urdf"].where()), options.urdf);
+      RobotDescription hand = urdfOf(m);
       if (m.has("group")) {
         auto& g = hand.groups[m["group"].text()];
         for (const auto& j : hand.joints)

@@ -8,6 +8,7 @@
 // Called by every command that takes --robot.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,18 @@
 
 namespace egotwin::twin {
 
+// Which models a config loads where it names one per source: the project's
+// embedded models in assets/models/, or the vendor files on the model path.
+enum class ModelSource { kEmbedded, kVendor };
+const char* toString(ModelSource source);
+// "embedded" or "vendor"; throws std::invalid_argument naming the valid ones.
+ModelSource parseModelSource(const std::string& text);
+
 struct RobotConfigOptions {
   UrdfOptions urdf;
   std::string presets_dir;  // folder of NAME.yaml presets (assets/robots)
+  // Overrides the config's `model_source` key (default: embedded).
+  std::optional<ModelSource> model_source;
 };
 
 // `name_or_path`: a preset name (`r1pro_tesollo`) or a path to a YAML file.

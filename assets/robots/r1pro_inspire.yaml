@@ -4,13 +4,23 @@
 # gives the reasoning for each.
 name: r1pro_inspire
 description: Galaxea R1 Pro, Inspire RH56 hands, ZED Mini ego camera, 160-degree wrist fisheyes
+# Which models to load where a field names one per source: embedded (the
+# project's own, assets/models/, docs/models.md) or vendor (the vendor URDFs,
+# found on the model path). `--model-source` overrides it.
+model_source: embedded
 base:
-  urdf: package://galaxea_r1pro/r1pro_placeholder_base.urdf
-# The stock parallel grippers, with the RealSense cameras fixed to them.
-remove: [left_gripper_link, right_gripper_link]
+  urdf:
+    embedded: ../models/r1pro/r1pro.urdf
+    vendor: package://galaxea_r1pro/r1pro_placeholder_base.urdf
+# The vendor's stock parallel grippers, with the RealSense cameras fixed to
+# them (the embedded R1 Pro has neither).
+remove:
+  vendor: [left_gripper_link, right_gripper_link]
 mounts:
   - name: left_hand_mount
-    urdf: package://inspire_rh56_unitree/inspire_hand_left.urdf
+    urdf:
+      embedded: ../models/inspire/inspire_hand_left.urdf
+      vendor: package://inspire_rh56_unitree/inspire_hand_left.urdf
     parent: left_arm_link7
     # Flange face: the bottom of arm_link7's mesh (z = -0.0915) on the
     # gripper's axis (x = -0.0295); the hand's -y (toward the fingers) along
@@ -19,7 +29,9 @@ mounts:
     rpy: [1.5707963267949, 0, 0]
     group: left_hand
   - name: right_hand_mount
-    urdf: package://inspire_rh56_unitree/inspire_hand_right.urdf
+    urdf:
+      embedded: ../models/inspire/inspire_hand_right.urdf
+      vendor: package://inspire_rh56_unitree/inspire_hand_right.urdf
     parent: right_arm_link7
     xyz: [-0.0295, 0, -0.0915]
     rpy: [1.5707963267949, 0, 0]

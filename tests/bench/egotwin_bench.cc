@@ -46,18 +46,20 @@ double medianUs(int reps, const std::function<void()>& fn) {
   return t[reps / 2];
 }
 
+// On one model source (embedded or vendor):
 // load_ms.<preset>: config + URDFs + meshes read and compiled, median of 5.
 // world_ms.<preset>: the Bullet world built from the model (hulls included).
 // fk_us: FK of every link and frame of r1pro_tesollo; step_us: one 1 kHz
-// Bullet step of r1pro_tesollo under PD with gravity.
-json benchTwin() {
+// Bullet step of r1pro_tesollo under PD with gravity, its right arm moving.
+json twinFigures(egotwin::twin::ModelSource source) {
+  using egotwin::test::loadPreset;
   json out;
   for (const std::string preset : {"r1pro_tesollo", "r1pro_inspire"}) {
-    out["load_ms"][preset] = medianUs(5, [&] { egotwin::test::loadPreset(preset); }) / 1000;
-    const auto model = egotwin::test::loadPreset(preset);
+    out["load_ms"][preset] = medianUs(5, [&] { loadPreset(preset, source); }) / 1000;
+    const auto model = loadPreset(preset, source);
     out["world_ms"][preset] = medianUs(3, [&] { egotwin::twin::World w(model); }) / 1000;
   }
-  const auto model = egotwin::test::loadPreset("r1pro_tesollo");
+  const auto model = loadPreset("r1pro_tesollo", source);
   egotwin::twin::KinematicsData data(*model);
   Eigen::VectorXd q = model->neutralConfiguration();
   out["fk_us"] = medianUs(20000, [&] {
@@ -72,6 +74,17 @@ json benchTwin() {
   out["step_us"] = medianUs(2000, [&] { world.step(); });
   out["links"] = model->link_name.size();
   out["dof"] = model->nq;
+  return out;
+}
+
+// The embedded models' figures at the top level, the vendor models' under
+// `vendor.` (absent, with a note on stderr, where the vendor files are).
+json benchTwin() {
+  json out = twinFigures(egotwin::twin::ModelSource::kEmbedded);
+  if (egotwin::test::vendorModels().empty())
+    std::cerr << "egotwin-bench: vendor models not found (EGOTWIN_VENDOR_MODELS): no vendor figures\n";
+  else
+    out["vendor"] = twinFigures(egotwin::twin::ModelSource::kVendor);
   return out;
 }
 
@@ -91,10 +104,6 @@ int main(int argc, char** argv) {
   if (it == benches.end()) {
     std::cerr << "egotwin-bench: unknown benchmark '" << name << "'; choose one of " << names << "\n";
     return 2;
-  }
-  if (egotwin::test::vendorModels().empty()) {
-    std::cerr << "egotwin-bench: vendor models not found: set EGOTWIN_VENDOR_MODELS\n";
-    return 1;
   }
   json result = it->second();
   result["bench"] = name;

@@ -58,8 +58,7 @@ TEST(Cli, InspectInspireMimic) {
 }
 
 TEST(Cli, InspectPresetJson) {
-  EGOTWIN_REQUIRE_VENDOR();
-  std::string out;
+    std::string out;
   ASSERT_EQ(test::run(egotwin("inspect --json --robot r1pro_tesollo"), out), 0) << out;
   const auto r = nlohmann::json::parse(out);
   EXPECT_EQ(r["groups"]["torso"], 4);
@@ -89,9 +88,8 @@ TEST(Cli, UnknownPresetIsAnError) {
 }
 
 TEST(Cli, AssetsFromTheEnvironment) {
-  EGOTWIN_REQUIRE_VENDOR();
-  test::TempDir dir;
-  std::filesystem::copy(test::assetsDir() + "/robots", dir.path() / "robots");
+    test::TempDir dir;
+  std::filesystem::copy(test::assetsDir(), dir.path(), std::filesystem::copy_options::recursive);
   std::string out;
   ASSERT_EQ(test::run("EGOTWIN_ASSETS='" + dir.path().string() + "' " + egotwin("inspect --robot r1pro_inspire"), out), 0) << out;
   EXPECT_NE(test::run("EGOTWIN_ASSETS='" + (dir.path() / "none").string() + "' " + egotwin("inspect --robot r1pro_inspire"), out), 0);
@@ -99,8 +97,7 @@ TEST(Cli, AssetsFromTheEnvironment) {
 }
 
 TEST(Cli, DemoWritesUnderOut) {
-  EGOTWIN_REQUIRE_VENDOR();
-  test::TempDir dir;
+    test::TempDir dir;
   std::string out;
   ASSERT_EQ(test::run(egotwin("demo --out '" + dir.path().string() + "'"), out), 0) << out;
   for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
@@ -108,6 +105,32 @@ TEST(Cli, DemoWritesUnderOut) {
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
   }
   EXPECT_NE(out.find("robot r1pro_inspire"), std::string::npos);
+}
+
+// The embedded models need nothing outside assets/; the vendor ones need the
+// model path, and say which package is missing without it.
+TEST(Cli, EmbeddedModelsNeedNoModelPath) {
+  test::TempDir dir;
+  const std::string bare = "env -u EGOTWIN_MODEL_PATH -u ROS_PACKAGE_PATH '" + test::egotwinBinary() + "' ";
+  std::string out;
+  ASSERT_EQ(test::run(bare + "demo --out '" + dir.path().string() + "'", out), 0) << out;
+  EXPECT_NE(test::run(bare + "inspect --robot r1pro_tesollo --model-source vendor", out), 0);
+  EXPECT_NE(out.find("galaxea_r1pro"), std::string::npos) << out;
+  EXPECT_NE(test::run(bare + "inspect --robot r1pro_tesollo --model-source factory", out), 0);
+  EXPECT_NE(out.find("embedded"), std::string::npos) << out;
+}
+
+TEST(Cli, VendorModelSource) {
+  EGOTWIN_REQUIRE_VENDOR();
+  std::string out;
+  ASSERT_EQ(test::run(egotwin("inspect --json --robot r1pro_inspire --model-source vendor"), out), 0) << out;
+  const auto r = nlohmann::json::parse(out);
+  bool vendor_file = false;
+  for (const auto& s : r["sources"])
+    vendor_file |= s.get<std::string>().find("inspire_hand_left.urdf") != std::string::npos &&
+                   s.get<std::string>().find("assets/models") == std::string::npos;
+  EXPECT_TRUE(vendor_file) << out;
+  EXPECT_EQ(r["groups"]["left_hand"], 12);
 }
 
 }  // namespace

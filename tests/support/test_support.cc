@@ -43,15 +43,16 @@ std::shared_ptr<const twin::RobotModel> vendorUrdf(const std::string& relative) 
   return slot;
 }
 
-std::shared_ptr<const twin::RobotModel> preset(const std::string& name) {
-  static std::map<std::string, std::shared_ptr<const twin::RobotModel>> cache;
-  auto& slot = cache[name];
-  if (!slot) slot = loadPreset(name);
+std::shared_ptr<const twin::RobotModel> preset(const std::string& name, twin::ModelSource source) {
+  static std::map<std::pair<std::string, twin::ModelSource>, std::shared_ptr<const twin::RobotModel>> cache;
+  auto& slot = cache[{name, source}];
+  if (!slot) slot = loadPreset(name, source);
   return slot;
 }
 
-std::shared_ptr<const twin::RobotModel> loadPreset(const std::string& name) {
+std::shared_ptr<const twin::RobotModel> loadPreset(const std::string& name, twin::ModelSource source) {
   twin::RobotConfigOptions options;
+  options.model_source = source;
   options.urdf.model_path = twin::ModelPath({vendorModels()});
   options.presets_dir = assetsDir() + "/robots";
   return twin::compile(

@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "twin/robot_config.h"
 #include "twin/robot_model.h"
 
 namespace egotwin::test {
@@ -16,11 +17,15 @@ std::string vendorFile(const std::string& relative);  // "" when absent
 std::string assetsDir();
 std::string egotwinBinary();
 
-// Loads a URDF or a preset (through the vendor model path), cached per name.
+// Loads a vendor URDF, cached per name.
 std::shared_ptr<const twin::RobotModel> vendorUrdf(const std::string& relative);
-std::shared_ptr<const twin::RobotModel> preset(const std::string& name);
+// Loads a preset on the embedded or the vendor models (those through the
+// vendor model path), cached per name and source.
+std::shared_ptr<const twin::RobotModel> preset(
+    const std::string& name, twin::ModelSource source = twin::ModelSource::kEmbedded);
 // The same preset, read and compiled afresh (for timing the load).
-std::shared_ptr<const twin::RobotModel> loadPreset(const std::string& name);
+std::shared_ptr<const twin::RobotModel> loadPreset(
+    const std::string& name, twin::ModelSource source = twin::ModelSource::kEmbedded);
 
 // Uniform inside the limits, `margin` (a fraction of each range) away from
 // them; continuous joints in [-pi, pi]; mimic followers set from their leaders.

@@ -19,7 +19,6 @@ class BulletPoses : public ::testing::TestWithParam<const char*> {};
 
 // Link poses Bullet computes after reset() agree with our FK.
 TEST_P(BulletPoses, MatchForwardKinematics) {
-  EGOTWIN_REQUIRE_VENDOR();
   const auto m = test::preset(GetParam());
   World world(m);
   KinematicsData data(*m);
@@ -142,7 +141,6 @@ Tracking track(const std::shared_ptr<const RobotModel>& m, std::uint32_t seed) {
 // The tracking errors docs/physics.md documents: 5 mrad settled, 20 mrad
 // during the sine; no coordinate ever past a limit.
 TEST(BulletWorld, PdTracksStepAndSineOnArmsAndHands) {
-  EGOTWIN_REQUIRE_VENDOR();
   for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
     const auto t = track(test::preset(preset), 5);
     EXPECT_LT(t.settled_error, 5e-3) << preset << " " << t.worst_joint;
@@ -154,14 +152,14 @@ TEST(BulletWorld, PdTracksStepAndSineOnArmsAndHands) {
 }
 
 TEST(BulletWorld, MimicJointsFollowTheirLeaders) {
-  EGOTWIN_REQUIRE_VENDOR();
-  const auto t = track(test::preset("r1pro_inspire"), 9);
-  EXPECT_LT(t.mimic_settled, 1e-3);
-  EXPECT_LT(t.mimic_sine, 1e-2);
+  for (std::uint32_t seed : {5, 9, 12}) {
+    const auto t = track(test::preset("r1pro_inspire"), seed);
+    EXPECT_LT(t.mimic_settled, 1e-3) << "seed " << seed;
+    EXPECT_LT(t.mimic_sine, 1e-2) << "seed " << seed;
+  }
 }
 
 TEST(BulletWorld, ControlRunsOneControlPeriod) {
-  EGOTWIN_REQUIRE_VENDOR();
   WorldOptions options;
   options.control_hz = 50;
   World world(test::preset("r1pro_inspire"), options);
@@ -170,7 +168,6 @@ TEST(BulletWorld, ControlRunsOneControlPeriod) {
 }
 
 TEST(BulletWorld, RejectsNonFiniteTargets) {
-  EGOTWIN_REQUIRE_VENDOR();
   World world(test::preset("r1pro_inspire"));
   Eigen::VectorXd q = world.model().neutralConfiguration();
   q[0] = std::nan("");

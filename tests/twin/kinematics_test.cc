@@ -67,8 +67,7 @@ INSTANTIATE_TEST_SUITE_P(Vendor, KdlReference,
 // Jacobian columns against central differences of FK, for every frame of a
 // composed robot (arms, hands, cameras).
 TEST(Kinematics, FrameJacobiansMatchFiniteDifferences) {
-  EGOTWIN_REQUIRE_VENDOR();
-  const auto m = test::preset("r1pro_inspire");
+    const auto m = test::preset("r1pro_inspire");
   std::mt19937 rng(3);
   KinematicsData data(*m), plus(*m), minus(*m);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;

@@ -12,9 +12,11 @@ namespace egotwin::twin {
 namespace {
 
 TEST(RobotConfig, PresetsComposeArmsHandsAndCameras) {
-  EGOTWIN_REQUIRE_VENDOR();
+    for (const auto source : {ModelSource::kEmbedded, ModelSource::kVendor})
   for (const auto& [name, hand_dof] : {std::pair{"r1pro_tesollo", 20}, std::pair{"r1pro_inspire", 12}}) {
-    const auto m = test::preset(name);
+    if (source == ModelSource::kVendor && test::vendorModels().empty()) continue;
+    SCOPED_TRACE(toString(source));
+    const auto m = test::preset(name, source);
     EXPECT_EQ(m->groups.at("torso").size(), 4u) << name;
     EXPECT_EQ(m->groups.at("left_arm").size(), 7u) << name;
     EXPECT_EQ(m->groups.at("right_arm").size(), 7u) << name;
@@ -31,8 +33,7 @@ TEST(RobotConfig, PresetsComposeArmsHandsAndCameras) {
 }
 
 TEST(RobotConfig, HeadFrameHasRobotAxesAtTheEgoCamera) {
-  EGOTWIN_REQUIRE_VENDOR();
-  const auto m = test::preset("r1pro_tesollo");
+    const auto m = test::preset("r1pro_tesollo");
   KinematicsData data(*m);
   forwardKinematics(*m, m->neutralConfiguration(), data);
   const auto& X_WC = data.X_WF[m->frameIndex("ego")];
@@ -48,8 +49,7 @@ TEST(RobotConfig, HeadFrameHasRobotAxesAtTheEgoCamera) {
 }
 
 TEST(RobotConfig, HandSitsBelowTheWristFlange) {
-  EGOTWIN_REQUIRE_VENDOR();
-  const auto m = test::preset("r1pro_tesollo");
+    const auto m = test::preset("r1pro_tesollo");
   KinematicsData data(*m);
   forwardKinematics(*m, m->neutralConfiguration(), data);
   const auto& X_W7 = data.X_WL[m->linkIndex("right_arm_link7")];

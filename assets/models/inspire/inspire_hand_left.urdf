@@ -1,0 +1,557 @@
+<?xml version="1.0"?>
+<!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).
+     Joint origins, axes, limits, mimic terms and inertials are the vendor's
+     figures, from Inspire RH56 (Unitree), unitreerobotics/xr_teleoperate @d1510db0, assets/inspire_hand/inspire_hand_left.urdf (Apache-2.0).
+     Geometry is egotwin's own: a box or a capsule per link, fitted to the
+     bounds of the vendor's collision mesh. -->
+<robot name="inspire_hand_left">
+  <link name="L_hand_base_link">
+    <inertial>
+      <origin xyz="-0.002551 -0.066047 -0.0019357" rpy="0 0 0"/>
+      <mass value="0.14143"/>
+      <inertia ixx="0.0001234" ixy="2.1995e-06" ixz="-1.7694e-06" iyy="8.3835e-05" iyz="1.5968e-06" izz="7.7231e-05"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 -0.0708 -0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
+      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
+      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.1075 -0.002" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0341"/></geometry>
+      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.0341 -0.002" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0341"/></geometry>
+      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0 -0.0708 -0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
+      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.1075 -0.002" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0341"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.0341 -0.002" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0341"/></geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_proximal_base">
+    <inertial>
+      <origin xyz="0.0048817 0.00038782 -0.00722" rpy="0 0 0"/>
+      <mass value="0.0018869"/>
+      <inertia ixx="5.5158e-08" ixy="-1.1803e-08" ixz="-4.6743e-09" iyy="8.2164e-08" iyz="-1.3521e-09" izz="6.7434e-08"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0042 -0.0006 -0.0055" rpy="1.5707963267948966 0 0"/>
+      <geometry><box size="0.0213 0.0168 0.0154"/></geometry>
+      <material name="L_thumb_proximal_base"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0042 -0.0006 -0.0055" rpy="1.5707963267948966 0 0"/>
+      <geometry><box size="0.0213 0.0168 0.0154"/></geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_proximal">
+    <inertial>
+      <origin xyz="0.021936 -0.01279 -0.0080386" rpy="0 0 0"/>
+      <mass value="0.0066101"/>
+      <inertia ixx="1.5693e-06" ixy="7.8339e-07" ixz="8.5959e-10" iyy="1.7356e-06" iyz="1.0378e-09" izz="2.787e-06"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0259 -0.0154 -0.0077" rpy="-1.8929322220899445 -1.5348683845541953 -1.710292370139287"/>
+      <geometry><cylinder radius="0.0136" length="0.0412"/></geometry>
+      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0074 -0.0063 -0.0074" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0136"/></geometry>
+      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0443 -0.0246 -0.0079" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0136"/></geometry>
+      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0259 -0.0154 -0.0077" rpy="-1.8929322220899445 -1.5348683845541953 -1.710292370139287"/>
+      <geometry><cylinder radius="0.0136" length="0.0412"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0074 -0.0063 -0.0074" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0136"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0443 -0.0246 -0.0079" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0136"/></geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_intermediate">
+    <inertial>
+      <origin xyz="0.0095531 0.0016282 -0.0072002" rpy="0 0 0"/>
+      <mass value="0.0037844"/>
+      <inertia ixx="3.6981e-07" ixy="9.8603e-08" ixz="-2.8173e-12" iyy="3.2395e-07" iyz="-2.8028e-12" izz="4.6532e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0077 0.0014 -0.0071" rpy="-1.5374272306196086 -1.540761192094238 -2.4423713699549223"/>
+      <geometry><cylinder radius="0.01" length="0.0214"/></geometry>
+      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 0.0094 -0.0071" rpy="0 0 0"/>
+      <geometry><sphere radius="0.01"/></geometry>
+      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0149 -0.0065 -0.0071" rpy="0 0 0"/>
+      <geometry><sphere radius="0.01"/></geometry>
+      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0077 0.0014 -0.0071" rpy="-1.5374272306196086 -1.540761192094238 -2.4423713699549223"/>
+      <geometry><cylinder radius="0.01" length="0.0214"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 0.0094 -0.0071" rpy="0 0 0"/>
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0149 -0.0065 -0.0071" rpy="0 0 0"/>
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_distal">
+    <inertial>
+      <origin xyz="0.0092888 -0.004953 -0.0060033" rpy="0 0 0"/>
+      <mass value="0.003344"/>
+      <inertia ixx="1.3632e-07" ixy="5.6787e-08" ixz="-9.1939e-11" iyy="1.4052e-07" iyz="1.2145e-10" izz="2.0026e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0088 -0.0043 -0.0057" rpy="1.581892617927059 1.2735601505219651 0.8847802063974524"/>
+      <geometry><cylinder radius="0.0079" length="0.0144"/></geometry>
+      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0032 0.0003 -0.0057" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0079"/></geometry>
+      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0143 -0.0089 -0.0057" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0079"/></geometry>
+      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0088 -0.0043 -0.0057" rpy="1.581892617927059 1.2735601505219651 0.8847802063974524"/>
+      <geometry><cylinder radius="0.0079" length="0.0144"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0032 0.0003 -0.0057" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0079"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0143 -0.0089 -0.0057" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0079"/></geometry>
+    </collision>
+  </link>
+  <link name="L_index_proximal">
+    <inertial>
+      <origin xyz="0.0012971 -0.011934 -0.0059998" rpy="0 0 0"/>
+      <mass value="0.0042405"/>
+      <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.3746e-12" iyy="2.1167e-07" iyz="-1.4773e-11" izz="6.9402e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_tip">
+  </link>
+  <link name="L_index_intermediate">
+    <inertial>
+      <origin xyz="0.0021753 -0.019567 -0.005" rpy="0 0 0"/>
+      <mass value="0.0045682"/>
+      <inertia ixx="7.6284e-07" ixy="-8.063e-08" ixz="3.6797e-13" iyy="9.4308e-08" iyz="1.5743e-13" izz="7.8176e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
+      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+    </collision>
+  </link>
+  <link name="L_index_tip">
+  </link>
+  <link name="L_middle_proximal">
+    <inertial>
+      <origin xyz="0.0012971 -0.011934 -0.0059999" rpy="0 0 0"/>
+      <mass value="0.0042405"/>
+      <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.2299e-12" iyy="2.1167e-07" iyz="-1.4484e-11" izz="6.9402e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+  </link>
+  <link name="L_middle_intermediate">
+    <inertial>
+      <origin xyz="0.001921 -0.020796 -0.0049999" rpy="0 0 0"/>
+      <mass value="0.0050397"/>
+      <inertia ixx="9.5823e-07" ixy="-1.1425e-07" ixz="-2.4186e-12" iyy="1.0646e-07" iyz="3.6974e-12" izz="9.8385e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0022 -0.0205 -0.0051" rpy="-1.5691932869030092 1.4724588344635356 -0.06695121485200181"/>
+      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
+      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0008 -0.0419 -0.0051" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0069"/></geometry>
+      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0037 0.001 -0.0051" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0069"/></geometry>
+      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0022 -0.0205 -0.0051" rpy="-1.5691932869030092 1.4724588344635356 -0.06695121485200181"/>
+      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0008 -0.0419 -0.0051" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0069"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0037 0.001 -0.0051" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0069"/></geometry>
+    </collision>
+  </link>
+  <link name="L_middle_tip">
+  </link>
+  <link name="L_ring_proximal">
+    <inertial>
+      <origin xyz="0.0012971 -0.011934 -0.0059999" rpy="0 0 0"/>
+      <mass value="0.0042405"/>
+      <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="9.6052e-13" iyy="2.1167e-07" iyz="-1.4124e-11" izz="6.9402e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+  </link>
+  <link name="L_ring_intermediate">
+    <inertial>
+      <origin xyz="0.0021753 -0.019567 -0.005" rpy="0 0 0"/>
+      <mass value="0.0045682"/>
+      <inertia ixx="7.6285e-07" ixy="-8.0631e-08" ixz="3.3472e-14" iyy="9.4308e-08" iyz="-4.4773e-13" izz="7.8176e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
+      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0073"/></geometry>
+    </collision>
+  </link>
+  <link name="L_ring_tip">
+  </link>
+  <link name="L_pinky_proximal">
+    <inertial>
+      <origin xyz="0.0012971 -0.011934 -0.0059999" rpy="0 0 0"/>
+      <mass value="0.0042405"/>
+      <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.0279e-12" iyy="2.1167e-07" iyz="-1.4277e-11" izz="6.9402e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0089"/></geometry>
+    </collision>
+  </link>
+  <link name="L_pinky_intermediate">
+    <inertial>
+      <origin xyz="0.0024788 -0.016208 -0.0050001" rpy="0 0 0"/>
+      <mass value="0.0036036"/>
+      <inertia ixx="4.3923e-07" ixy="-4.1355e-08" ixz="1.2263e-12" iyy="7.0315e-08" iyz="3.1311e-12" izz="4.4881e-07"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.0031 -0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
+      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0031 -0.0305 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.007"/></geometry>
+      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0031 0.0008 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.007"/></geometry>
+      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0031 -0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0031 -0.0305 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.007"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0031 0.0008 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.007"/></geometry>
+    </collision>
+  </link>
+  <link name="L_pinky_tip">
+  </link>
+  <joint name="L_thumb_proximal_yaw_joint" type="revolute">
+    <origin xyz="-0.01696 -0.0691 0.02045" rpy="-1.570792653621743 -1.570792653589793 3.141592653589793"/>
+    <parent link="L_hand_base_link"/>
+    <child link="L_thumb_proximal_base"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.1" upper="1.3" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_thumb_proximal_pitch_joint" type="revolute">
+    <origin xyz="0.0099867 0.0098242 -0.0089" rpy="-1.5708 0 0.16938999999999999"/>
+    <parent link="L_thumb_proximal_base"/>
+    <child link="L_thumb_proximal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="0.5" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_thumb_intermediate_joint" type="revolute">
+    <origin xyz="0.04407 -0.034553 -0.0008" rpy="0 0 0"/>
+    <parent link="L_thumb_proximal"/>
+    <child link="L_thumb_intermediate"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="0.8" effort="1" velocity="0.5"/>
+    <mimic joint="L_thumb_proximal_pitch_joint" multiplier="1.6" offset="0"/>
+  </joint>
+  <joint name="L_thumb_distal_joint" type="revolute">
+    <origin xyz="0.020248 -0.010156 -0.0012" rpy="0 0 0"/>
+    <parent link="L_thumb_intermediate"/>
+    <child link="L_thumb_distal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.2" effort="1" velocity="0.5"/>
+    <mimic joint="L_thumb_proximal_pitch_joint" multiplier="2.4" offset="0"/>
+  </joint>
+  <joint name="L_thumb_tip_joint" type="fixed">
+    <origin xyz="0.015 -0.013 -0.004" rpy="0 0 0"/>
+    <parent link="L_thumb_distal"/>
+    <child link="L_thumb_tip"/>
+  </joint>
+  <joint name="L_index_proximal_joint" type="revolute">
+    <origin xyz="0.00028533 -0.13653 0.032268" rpy="-0.034907 0 0"/>
+    <parent link="L_hand_base_link"/>
+    <child link="L_index_proximal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_index_intermediate_joint" type="revolute">
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0"/>
+    <parent link="L_index_proximal"/>
+    <child link="L_index_intermediate"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+    <mimic joint="L_index_proximal_joint" multiplier="1" offset="0"/>
+  </joint>
+  <joint name="L_index_tip_joint" type="fixed">
+    <origin xyz="-0.005 -0.04 -0.004" rpy="0 0 0"/>
+    <parent link="L_index_intermediate"/>
+    <child link="L_index_tip"/>
+  </joint>
+  <joint name="L_middle_proximal_joint" type="revolute">
+    <origin xyz="0.00028533 -0.1371 0.01295" rpy="0 0 0"/>
+    <parent link="L_hand_base_link"/>
+    <child link="L_middle_proximal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_middle_intermediate_joint" type="revolute">
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0"/>
+    <parent link="L_middle_proximal"/>
+    <child link="L_middle_intermediate"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+    <mimic joint="L_middle_proximal_joint" multiplier="1" offset="0"/>
+  </joint>
+  <joint name="L_middle_tip_joint" type="fixed">
+    <origin xyz="-0.005 -0.045 -0.004" rpy="0 0 0"/>
+    <parent link="L_middle_intermediate"/>
+    <child link="L_middle_tip"/>
+  </joint>
+  <joint name="L_ring_proximal_joint" type="revolute">
+    <origin xyz="0.00028533 -0.13691 -0.0062872" rpy="0.05236 0 0"/>
+    <parent link="L_hand_base_link"/>
+    <child link="L_ring_proximal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_ring_intermediate_joint" type="revolute">
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0"/>
+    <parent link="L_ring_proximal"/>
+    <child link="L_ring_intermediate"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+    <mimic joint="L_ring_proximal_joint" multiplier="1" offset="0"/>
+  </joint>
+  <joint name="L_ring_tip_joint" type="fixed">
+    <origin xyz="-0.002 -0.04 -0.004" rpy="0 0 0"/>
+    <parent link="L_ring_intermediate"/>
+    <child link="L_ring_tip"/>
+  </joint>
+  <joint name="L_pinky_proximal_joint" type="revolute">
+    <origin xyz="0.00028533 -0.13571 -0.025488" rpy="0.10472000000000001 0 0"/>
+    <parent link="L_hand_base_link"/>
+    <child link="L_pinky_proximal"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+  </joint>
+  <joint name="L_pinky_intermediate_joint" type="revolute">
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0"/>
+    <parent link="L_pinky_proximal"/>
+    <child link="L_pinky_intermediate"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5"/>
+    <mimic joint="L_pinky_proximal_joint" multiplier="1" offset="0"/>
+  </joint>
+  <joint name="L_pinky_tip_joint" type="fixed">
+    <origin xyz="-0.002 -0.032 -0.004" rpy="0 0 0"/>
+    <parent link="L_pinky_intermediate"/>
+    <child link="L_pinky_tip"/>
+  </joint>
+</robot>

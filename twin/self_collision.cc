@@ -1,0 +1,191 @@
+#include "twin/self_collision.h"
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+static_assert(sizeof(btScalar) == sizeof(double), "egotwin links Bullet's double-precision build");
+
+namespace egotwin::twin {
+
+namespace {
+
+btTransform bt(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d R = X.linear();
+  const Eigen::Vector3d p = X.translation();
+  return btTransform(btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                                 R(2, 1), R(2, 2)),
+                     btVector3(p.x(), p.y(), p.z()));
+}
+
+// One convex piece of a link's geometry, with a bounding sphere for a
+// cheap rejection before GJK.
+struct Piece {
+  const btConvexShape* shape = nullptr;
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d centre_L = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
+}  // namespace
+
+struct SelfCollision::Impl {
+  std::vector<std::unique_ptr<btConvexShape>> shapes;
+  std::map<const TriangleMesh*, const btConvexShape*> hulls;
+  std::vector<std::vector<Piece>> pieces;  // per link
+
+  Piece piece(const Geometry& g) {
+    Piece p;
+    p.X_LG = g.X_LG;
+    switch (g.kind) {
+      case GeometryKind::kMesh: {
+        if (!g.mesh || g.mesh->vertexCount() == 0) return p;
+        auto it = hulls.find(g.mesh.get());
+        if (it == hulls.end()) {
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const auto& part : g.mesh->parts)
+            for (const auto& v : part.vertices) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+          hull->recalcLocalAabb();
+          hull->optimizeConvexHull();
+          hull->setMargin(0);
+          it = hulls.emplace(g.mesh.get(), hull.get()).first;
+          shapes.push_back(std::move(hull));
+        }
+        p.shape = it->second;
+        const auto [lo, hi] = g.mesh->bounds();
+        const Eigen::Vector3d c = ((lo + hi) / 2).cast<double>();
+        p.centre_L = g.X_LG * c;
+        p.radius = ((hi - lo) / 2).cast<double>().norm();
+        return p;
+      }
+      case GeometryKind::kBox: {
+        auto box = std::make_unique<btBoxShape>(btVector3(g.size.x() / 2, g.size.y() / 2, g.size.z() / 2));
+        box->setMargin(0);  // Bullet rounds a box's corners by its margin otherwise
+        p.radius = g.size.norm() / 2;
+        p.shape = box.get();
+        shapes.push_back(std::move(box));
+        break;
+      }
+      case GeometryKind::kCylinder: {
+        auto cylinder = std::make_unique<btCylinderShapeZ>(btVector3(g.size.x(), g.size.x(), g.size.z() / 2));
+        cylinder->setMargin(0);
+        p.radius = std::hypot(g.size.x(), g.size.z() / 2);
+        p.shape = cylinder.get();
+        shapes.push_back(std::move(cylinder));
+        break;
+      }
+      case GeometryKind::kSphere: {
+        auto sphere = std::make_unique<btSphereShape>(g.size.x());  // its margin is its radius
+        p.radius = g.size.x();
+        p.shape = sphere.get();
+        shapes.push_back(std::move(sphere));
+        break;
+      }
+    }
+    p.centre_L = g.X_LG.translation();
+    return p;
+  }
+};
+
+SelfCollision::SelfCollision(std::shared_ptr<const RobotModel> model)
+    : model_(std::move(model)), impl_(std::make_unique<Impl>()) {
+  const RobotModel& m = *model_;
+  const int nlinks = static_cast<int>(m.link_name.size());
+  impl_->pieces.resize(nlinks);
+  for (int l = 0; l < nlinks; ++l)
+    for (const auto& g : m.link_collisions[l]) {
+      Piece p = impl_->piece(g);
+      if (p.shape) impl_->pieces[l].push_back(p);
+    }
+
+  // Rigid bodies: a link joined to its parent by a fixed joint belongs to
+  // the parent's body. Links come in topological order.
+  std::vector<int> body(nlinks), body_parent(nlinks, -1);
+  for (int l = 0; l < nlinks; ++l) {
+    const int j = m.link_joint[l];
+    const bool welded = j >= 0 && m.joint_type[j] == JointType::kFixed;
+    body[l] = welded ? body[m.link_parent[l]] : l;
+    if (!welded && m.link_parent[l] >= 0) body_parent[l] = body[m.link_parent[l]];
+  }
+  for (int a = 0; a < nlinks; ++a)
+    for (int b = a + 1; b < nlinks; ++b) {
+      if (impl_->pieces[a].empty() || impl_->pieces[b].empty()) continue;
+      const int ba = body[a], bb = body[b];
+      if (ba == bb || body_parent[ba] == bb || body_parent[bb] == ba) continue;
+      pairs_.emplace_back(a, b);
+    }
+}
+
+SelfCollision::~SelfCollision() = default;
+
+bool SelfCollision::checks(int link_a, int link_b) const {
+  const auto key = std::minmax(link_a, link_b);
+  return std::binary_search(pairs_.begin(), pairs_.end(), std::pair<int, int>(key.first, key.second));
+}
+
+namespace {
+
+// Signed distance of two links' pieces, skipping piece pairs whose bounding
+// spheres are already farther apart than `cutoff`.
+LinkPairDistance pieceDistance(const std::vector<Piece>& pa, const Eigen::Isometry3d& X_WA,
+                               const std::vector<Piece>& pb, const Eigen::Isometry3d& X_WB,
+                               double cutoff) {
+  LinkPairDistance best;
+  best.distance = std::numeric_limits<double>::infinity();
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  for (const Piece& a : pa)
+    for (const Piece& b : pb) {
+      const double bound = ((X_WA * a.centre_L) - (X_WB * b.centre_L)).norm() - a.radius - b.radius;
+      if (bound > std::min(cutoff, best.distance)) continue;
+      btGjkPairDetector gjk(a.shape, b.shape, &simplex, &epa);
+      btDiscreteCollisionDetectorInterface::ClosestPointInput in;
+      in.m_transformA = bt(X_WA * a.X_LG);
+      in.m_transformB = bt(X_WB * b.X_LG);
+      in.m_maximumDistanceSquared = BT_LARGE_FLOAT;
+      btPointCollector out;
+      gjk.getClosestPoints(in, out, nullptr);
+      if (!out.m_hasResult || out.m_distance >= best.distance) continue;
+      best.distance = out.m_distance;
+      const btVector3& on_b = out.m_pointInWorld;
+      const btVector3 on_a = on_b + out.m_normalOnBInWorld * out.m_distance;
+      best.p_a = {on_a.x(), on_a.y(), on_a.z()};
+      best.p_b = {on_b.x(), on_b.y(), on_b.z()};
+    }
+  return best;
+}
+
+}  // namespace
+
+LinkPairDistance SelfCollision::distance(const KinematicsData& data, int link_a, int link_b) const {
+  LinkPairDistance d =
+      pieceDistance(impl_->pieces.at(link_a), data.X_WL[link_a], impl_->pieces.at(link_b),
+                    data.X_WL[link_b], std::numeric_limits<double>::infinity());
+  d.link_a = link_a;
+  d.link_b = link_b;
+  return d;
+}
+
+std::vector<LinkPairDistance> SelfCollision::closePairs(const KinematicsData& data, double margin) const {
+  std::vector<LinkPairDistance> close;
+  for (const auto& [a, b] : pairs_) {
+    LinkPairDistance d = pieceDistance(impl_->pieces[a], data.X_WL[a], impl_->pieces[b], data.X_WL[b], margin);
+    if (d.distance < margin) {
+      d.link_a = a;
+      d.link_b = b;
+      close.push_back(d);
+    }
+  }
+  return close;
+}
+
+}  // namespace egotwin::twin

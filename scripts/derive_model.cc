@@ -7,6 +7,7 @@
 //
 //   egotwin-derive-model VENDOR.urdf --out OUT.urdf [--drop LINK]...
 //       [--model-path DIR]... [--cite TEXT] [--shrink LINK=FACTOR]...
+//       [--clip LINK:AXIS<VALUE | LINK:AXIS>VALUE]... [--split LINK:AXIS=VALUE]... [--box LINK]...
 #include <CLI/CLI.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "twin/errors.h"
@@ -107,7 +109,7 @@ Bounds boundsAlong(const std::vector<Eigen::Vector3d>& points, const Eigen::Matr
 // tighter (the link's axes where it is within 10%: they read better), with
 // extents from the bounds. `shrink` scales the cross-section (palms whose
 // bounds enclose the finger roots).
-std::vector<Geometry> fit(const std::vector<Eigen::Vector3d>& points, double shrink) {
+std::vector<Geometry> fit(const std::vector<Eigen::Vector3d>& points, double shrink, bool box_only) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p;
   mean /= static_cast<double>(points.size());
@@ -125,7 +127,7 @@ std::vector<Geometry> fit(const std::vector<Eigen::Vector3d>& points, double shr
 
   std::vector<Geometry> pieces;
   const double radius = shrink * (extent.y() + extent.z()) / 4;
-  if (extent.x() < 1.4 * extent.y()) {
+  if (box_only || extent.x() < 1.4 * extent.y()) {
     Geometry box;
     box.kind = GeometryKind::kBox;
     box.X_LG = X;
@@ -203,6 +205,14 @@ int main(int argc, char** argv) {
   app.add_option("--model-path", model_path, "folders searched for package:// meshes");
   app.add_option("--cite", cite, "where the vendor figures come from, for the file's header");
   app.add_option("--shrink", shrink_args, "LINK=FACTOR: scale a fitted box's or capsule's cross-section");
+  std::vector<std::string> clip_args, split_args;
+  std::set<std::string> boxes;
+  app.add_option("--box", boxes, "LINK: fit a box even where the link is elongated (palms)");
+  app.add_option("--split", split_args,
+                 "LINK:AXIS=VALUE: fit that link as two pieces, its mesh either side of the plane");
+  app.add_option("--clip", clip_args,
+                 "LINK:AXIS<VALUE or LINK:AXIS>VALUE (AXIS x, y or z of the link frame, VALUE in m): "
+                 "fit that link to the part of its mesh on that side only");
   CLI11_PARSE(app, argc, argv);
   try {
     egotwin::twin::UrdfOptions options;
@@ -215,6 +225,34 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos) throw std::runtime_error("--shrink wants LINK=FACTOR, got " + s);
       shrink[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
     }
+
+    // Splits: link -> (axis, value): the link is fitted as two pieces, one each side.
+    std::multimap<std::string, std::pair<int, double>> splits;
+    for (const auto& c : split_args) {
+      const auto colon = c.find(':');
+      if (colon == std::string::npos || c.size() < colon + 4 || c[colon + 2] != '=' ||
+          std::string("xyz").find(c[colon + 1]) == std::string::npos)
+        throw std::runtime_error("--split wants LINK:AXIS=VALUE, got " + c);
+      splits.emplace(c.substr(0, colon), std::pair{static_cast<int>(std::string("xyz").find(c[colon + 1])),
+                                                   std::stod(c.substr(colon + 3))});
+    }
+    // Clips: link -> (axis, sign, value); a point p is kept where sign * (p[axis] - value) <= 0.
+    struct Clip { int axis; double sign, value; };
+    std::multimap<std::string, Clip> clips;
+    for (const auto& c : clip_args) {
+      const auto colon = c.find(':');
+      const auto op = c.find_first_of("<>", colon == std::string::npos ? 0 : colon);
+      if (colon == std::string::npos || op != colon + 2 || std::string("xyz").find(c[colon + 1]) == std::string::npos)
+        throw std::runtime_error("--clip wants LINK:AXIS<VALUE or LINK:AXIS>VALUE, got " + c);
+      clips.emplace(c.substr(0, colon), Clip{static_cast<int>(std::string("xyz").find(c[colon + 1])),
+                                             c[op] == '<' ? 1.0 : -1.0, std::stod(c.substr(op + 1))});
+    }
+    for (const auto& [link, clip] : clips)
+      if (!d.findLink(link)) throw std::runtime_error("--clip: no link '" + link + "'");
+    for (const auto& link : boxes)
+      if (!d.findLink(link)) throw std::runtime_error("--box: no link '" + link + "'");
+    for (const auto& [link, factor] : shrink)
+      if (!d.findLink(link)) throw std::runtime_error("--shrink: no link '" + link + "'");
 
     std::ostringstream xml;
     xml << "<?xml version=\"1.0\"?>\n"
@@ -235,10 +273,31 @@ int main(int argc, char** argv) {
             << num(I(0, 2)) << "\" iyy=\"" << num(I(1, 1)) << "\" iyz=\"" << num(I(1, 2))
             << "\" izz=\"" << num(I(2, 2)) << "\"/>\n    </inertial>\n";
       }
-      const auto points = linkPoints(link);
-      if (points.size() >= 4) {
-        const auto it = shrink.find(link.name);
-        const auto pieces = fit(points, it == shrink.end() ? 1.0 : it->second);
+      auto points = linkPoints(link);
+      for (auto [it, end] = clips.equal_range(link.name); it != end; ++it) {
+        const Clip& c = it->second;
+        points.erase(std::remove_if(points.begin(), points.end(),
+                                    [&](const Eigen::Vector3d& p) { return c.sign * (p[c.axis] - c.value) > 0; }),
+                     points.end());
+      }
+      std::vector<std::vector<Eigen::Vector3d>> parts{points};
+      for (auto [it, end] = splits.equal_range(link.name); it != end; ++it) {
+        std::vector<std::vector<Eigen::Vector3d>> halves;
+        for (const auto& part : parts) {
+          std::vector<Eigen::Vector3d> below, above;
+          for (const auto& p : part) (p[it->second.first] < it->second.second ? below : above).push_back(p);
+          for (auto* half : {&below, &above})
+            if (half->size() >= 4) halves.push_back(std::move(*half));
+        }
+        parts = std::move(halves);
+      }
+      std::vector<Geometry> pieces;
+      const auto sh = shrink.find(link.name);
+      for (const auto& part : parts)
+        if (part.size() >= 4)
+          for (auto& g : fit(part, sh == shrink.end() ? 1.0 : sh->second, boxes.count(link.name) > 0))
+            pieces.push_back(g);
+      if (!pieces.empty()) {
         const Rgba c = colourOf(link);
         char rgba[96];
         std::snprintf(rgba, sizeof rgba, "%.3f %.3f %.3f %.3f", c[0], c[1], c[2], c[3]);

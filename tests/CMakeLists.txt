@@ -21,6 +21,7 @@ add_executable(egotwin_tests
   twin/robot_config_test.cc
   twin/kinematics_test.cc
   twin/bullet_world_test.cc
+  twin/embedded_models_test.cc
   retarget/xr_frames_test.cc
   render/camera_projection_test.cc
   replay/cli_test.cc

@@ -1,5 +1,6 @@
 add_library(egotwin_twin
   bullet_world.cc
+  hand_poses.cc
   kinematics.cc
   mesh.cc
   model_path.cc

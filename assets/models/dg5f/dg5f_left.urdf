@@ -28,13 +28,13 @@
       <inertia ixx="0.00048608" ixy="-1.041e-05" ixz="1.7229e-05" iyy="0.00049085" iyz="5.191e-06" izz="0.00043369"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0003 0.046" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.092 0.0705 0.07"/></geometry>
+      <origin xyz="0 0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
       <material name="ll_dg_base"><color rgba="0.083 0.083 0.074 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0003 0.046" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.092 0.0705 0.07"/></geometry>
+      <origin xyz="0 0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
     </collision>
   </link>
   <link name="ll_dg_palm">
@@ -44,13 +44,22 @@
       <inertia ixx="0.00052648" ixy="-2.618e-06" ixz="-2.2256e-05" iyy="0.00041644" iyz="4.8923e-05" izz="0.00045776"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0046 -0.0018 0.0495" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0991 0.0823 0.064"/></geometry>
+      <origin xyz="-0.0055 0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
+      <material name="ll_dg_palm"><color rgba="0.621 0.621 0.610 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.0045 0.0027 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0658 0.064 0.0319"/></geometry>
       <material name="ll_dg_palm"><color rgba="0.621 0.621 0.610 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0046 -0.0018 0.0495" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0991 0.0823 0.064"/></geometry>
+      <origin xyz="-0.0055 0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.0045 0.0027 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0658 0.064 0.0319"/></geometry>
     </collision>
   </link>
   <link name="ll_dg_1_1">
@@ -94,31 +103,13 @@
       <inertia ixx="1.9935e-06" ixy="-1.5774e-07" ixz="-3.114e-09" iyy="1.459e-06" iyz="-1.5774e-07" izz="1.9935e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0155 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-      <material name="ll_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0263 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-      <material name="ll_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0047 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
+      <origin xyz="0 -0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
       <material name="ll_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0155 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0263 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0047 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
+      <origin xyz="0 -0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
     </collision>
   </link>
   <link name="ll_dg_1_3">
@@ -614,13 +605,13 @@
       <inertia ixx="2.3621e-05" ixy="-2.0571e-07" ixz="2.5894e-06" iyy="2.3655e-05" iyz="-4.4786e-06" izz="1.1298e-05"/>
     </inertial>
     <visual>
-      <origin xyz="-0.006 0.0168 0.0175" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0601 0.0465 0.0344"/></geometry>
+      <origin xyz="-0.006 0.0168 0.0117" rpy="0 -1.5707963267948966 0"/>
+      <geometry><box size="0.0485 0.0465 0.0344"/></geometry>
       <material name="ll_dg_5_1"><color rgba="0.482 0.482 0.463 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.006 0.0168 0.0175" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0601 0.0465 0.0344"/></geometry>
+      <origin xyz="-0.006 0.0168 0.0117" rpy="0 -1.5707963267948966 0"/>
+      <geometry><box size="0.0485 0.0465 0.0344"/></geometry>
     </collision>
   </link>
   <link name="ll_dg_5_2">

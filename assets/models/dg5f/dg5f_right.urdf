@@ -28,13 +28,13 @@
       <inertia ixx="0.00048608" ixy="1.041e-05" ixz="1.7229e-05" iyy="0.00049085" iyz="-5.1908e-06" izz="0.00043369"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0003 0.046" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.092 0.0705 0.07"/></geometry>
+      <origin xyz="0 -0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
       <material name="rl_dg_base"><color rgba="0.077 0.077 0.068 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0003 0.046" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.092 0.0705 0.07"/></geometry>
+      <origin xyz="0 -0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_palm">
@@ -44,13 +44,22 @@
       <inertia ixx="0.00052656" ixy="2.513e-06" ixz="-2.2304e-05" iyy="0.00041654" iyz="-4.8956e-05" izz="0.00045783"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0046 0.0018 0.0495" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0991 0.0823 0.064"/></geometry>
+      <origin xyz="-0.0055 -0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
+      <material name="rl_dg_palm"><color rgba="0.624 0.624 0.612 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.0045 -0.0024 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0663 0.064 0.032"/></geometry>
       <material name="rl_dg_palm"><color rgba="0.624 0.624 0.612 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0046 0.0018 0.0495" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0991 0.0823 0.064"/></geometry>
+      <origin xyz="-0.0055 -0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.0045 -0.0024 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0663 0.064 0.032"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_1">
@@ -94,31 +103,13 @@
       <inertia ixx="1.9935e-06" ixy="-1.5774e-07" ixz="3.114e-09" iyy="1.459e-06" iyz="1.5774e-07" izz="1.9935e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0155 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-      <material name="rl_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0047 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-      <material name="rl_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0263 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
+      <origin xyz="0 0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
       <material name="rl_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0155 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0047 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0263 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
+      <origin xyz="0 0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_3">
@@ -614,13 +605,13 @@
       <inertia ixx="2.36207639664085e-05" ixy="2.93907895931127e-07" ixz="2.26324366936635e-06" iyy="2.36540063110524e-05" iyz="4.47865100758349e-06" izz="1.12977296557035e-05"/>
     </inertial>
     <visual>
-      <origin xyz="-0.006 -0.0168 0.0175" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0601 0.0465 0.0344"/></geometry>
+      <origin xyz="-0.006 -0.0168 0.0116" rpy="0 -1.5707963267948966 0"/>
+      <geometry><box size="0.0482 0.0465 0.0344"/></geometry>
       <material name="rl_dg_5_1"><color rgba="0.481 0.481 0.462 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.006 -0.0168 0.0175" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0601 0.0465 0.0344"/></geometry>
+      <origin xyz="-0.006 -0.0168 0.0116" rpy="0 -1.5707963267948966 0"/>
+      <geometry><box size="0.0482 0.0465 0.0344"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_2">

@@ -12,31 +12,13 @@
       <inertia ixx="0.0001234" ixy="2.1995e-06" ixz="-1.7694e-06" iyy="8.3835e-05" iyz="1.5968e-06" izz="7.7231e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0708 -0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
-      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
-      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.1075 -0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
-      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0341 -0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
+      <origin xyz="0.0027 -0.0708 -0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
+      <geometry><box size="0.1416 0.0658 0.0494"/></geometry>
       <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0708 -0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
-      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.1075 -0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0341 -0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
+      <origin xyz="0.0027 -0.0708 -0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
+      <geometry><box size="0.1416 0.0658 0.0494"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_proximal_base">
@@ -62,31 +44,13 @@
       <inertia ixx="1.5693e-06" ixy="7.8339e-07" ixz="8.5959e-10" iyy="1.7356e-06" iyz="1.0378e-09" izz="2.787e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0259 -0.0154 -0.0077" rpy="-1.8929322220899445 -1.5348683845541953 -1.710292370139287"/>
-      <geometry><cylinder radius="0.0136" length="0.0412"/></geometry>
-      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0074 -0.0063 -0.0074" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0136"/></geometry>
-      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0443 -0.0246 -0.0079" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0136"/></geometry>
+      <origin xyz="0.0359 -0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
       <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0259 -0.0154 -0.0077" rpy="-1.8929322220899445 -1.5348683845541953 -1.710292370139287"/>
-      <geometry><cylinder radius="0.0136" length="0.0412"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0074 -0.0063 -0.0074" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0136"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0443 -0.0246 -0.0079" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0136"/></geometry>
+      <origin xyz="0.0359 -0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_intermediate">

@@ -12,31 +12,13 @@
       <inertia ixx="0.00012281" ixy="2.1711e-06" ixz="1.7709e-06" iyy="8.3832e-05" iyz="-1.6551e-06" izz="7.6663e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0708 0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
-      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
-      <material name="R_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.1075 0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
-      <material name="R_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0341 0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
+      <origin xyz="0.0027 -0.0708 0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
+      <geometry><box size="0.1416 0.0657 0.0494"/></geometry>
       <material name="R_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0708 0.002" rpy="1.5707963267948966 0 3.141592653589793"/>
-      <geometry><cylinder radius="0.0341" length="0.0734"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.1075 0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0341 0.002" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0341"/></geometry>
+      <origin xyz="0.0027 -0.0708 0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
+      <geometry><box size="0.1416 0.0657 0.0494"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_proximal_base">
@@ -62,31 +44,13 @@
       <inertia ixx="1.5686e-06" ixy="-7.8296e-07" ixz="8.9143e-10" iyy="1.7353e-06" iyz="-1.0191e-09" izz="2.786e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.026 0.0154 -0.0077" rpy="-1.8492390647465096 1.534473294750448 -1.4050361308694583"/>
-      <geometry><cylinder radius="0.0138" length="0.041"/></geometry>
-      <material name="R_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0075 0.0066 -0.0075" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0138"/></geometry>
-      <material name="R_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0445 0.0242 -0.0079" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0138"/></geometry>
+      <origin xyz="0.0359 0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
       <material name="R_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.026 0.0154 -0.0077" rpy="-1.8492390647465096 1.534473294750448 -1.4050361308694583"/>
-      <geometry><cylinder radius="0.0138" length="0.041"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0075 0.0066 -0.0075" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0138"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0445 0.0242 -0.0079" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0138"/></geometry>
+      <origin xyz="0.0359 0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
+      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_intermediate">

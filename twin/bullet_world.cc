@@ -23,7 +23,7 @@
 #include <map>
 #include <stdexcept>
 
-static_assert(sizeof(btScalar) == sizeof(double), "egotwin links Bullet's double-precision build");
+#include "twin/bullet_convert.h"
 
 namespace egotwin::twin {
 
@@ -39,26 +39,13 @@ constexpr double kMinInertia = 1e-9;   // kg m^2
 constexpr int kRobotGroup = 2;
 constexpr int kRobotMask = ~kRobotGroup;
 
-btVector3 bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-btMatrix3x3 bt(const Eigen::Matrix3d& m) {
-  return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
-}
-btTransform bt(const Eigen::Isometry3d& X) {
-  return btTransform(bt(Eigen::Matrix3d(X.linear())), bt(Eigen::Vector3d(X.translation())));
-}
+using bullet::bt;
+using bullet::eig;
+
 btQuaternion btRotation(const Eigen::Matrix3d& R) {
   btQuaternion q;
   bt(R).getRotation(q);
   return q;
-}
-Eigen::Isometry3d eig(const btTransform& T) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const btMatrix3x3& b = T.getBasis();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
-  X.translation() = eig(T.getOrigin());
-  return X;
 }
 
 // The body frame Bullet uses for a link: at its centre of mass, along the
@@ -117,12 +104,7 @@ struct World::Impl {
   btConvexHullShape* hull(const TriangleMesh& mesh) {
     auto it = hulls.find(&mesh);
     if (it != hulls.end()) return it->second;
-    auto shape = std::make_unique<btConvexHullShape>();
-    for (const auto& part : mesh.parts)
-      for (const auto& v : part.vertices) shape->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-    shape->recalcLocalAabb();
-    shape->optimizeConvexHull();
-    shape->setMargin(0);
+    auto shape = bullet::convexHull(mesh);
     auto* raw = shape.get();
     shapes.push_back(std::move(shape));
     hulls[&mesh] = raw;

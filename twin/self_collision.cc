@@ -1,7 +1,6 @@
 #include "twin/self_collision.h"
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
-#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
@@ -13,19 +12,13 @@
 #include <limits>
 #include <map>
 
-static_assert(sizeof(btScalar) == sizeof(double), "egotwin links Bullet's double-precision build");
+#include "twin/bullet_convert.h"
 
 namespace egotwin::twin {
 
 namespace {
 
-btTransform bt(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d R = X.linear();
-  const Eigen::Vector3d p = X.translation();
-  return btTransform(btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
-                                 R(2, 1), R(2, 2)),
-                     btVector3(p.x(), p.y(), p.z()));
-}
+using bullet::bt;
 
 // One convex piece of a link's geometry, with a bounding sphere for a
 // cheap rejection before GJK.
@@ -51,12 +44,7 @@ struct SelfCollision::Impl {
         if (!g.mesh || g.mesh->vertexCount() == 0) return p;
         auto it = hulls.find(g.mesh.get());
         if (it == hulls.end()) {
-          auto hull = std::make_unique<btConvexHullShape>();
-          for (const auto& part : g.mesh->parts)
-            for (const auto& v : part.vertices) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-          hull->recalcLocalAabb();
-          hull->optimizeConvexHull();
-          hull->setMargin(0);
+          auto hull = bullet::convexHull(*g.mesh);
           it = hulls.emplace(g.mesh.get(), hull.get()).first;
           shapes.push_back(std::move(hull));
         }

@@ -9,6 +9,7 @@ add_library(egotwin_twin
   robot_model.cc
   self_collision.cc
   urdf_loader.cc
+  yaml_file.cc
 )
 target_include_directories(egotwin_twin PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(egotwin_twin

@@ -1,42 +1,27 @@
 #include "twin/hand_poses.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <stdexcept>
 
 #include "twin/errors.h"
+#include "twin/yaml_file.h"
 
 namespace egotwin::twin {
 
-namespace {
-std::string lineOf(const YAML::Node& n, const std::string& field) {
-  const auto mark = n.Mark();
-  return (mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ": " : std::string()) + "field '" + field + "'";
-}
-}  // namespace
-
 std::vector<HandPose> loadHandPoses(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(path, "", "cannot open hand poses file");
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = loadYamlFile(path, "hand poses file");
   if (!root.IsMap()) throw ModelError(path, "", "expected a mapping of pose name to joint angles");
   std::vector<HandPose> poses;
   for (const auto& kv : root) {
     HandPose pose;
     pose.name = kv.first.as<std::string>();
     if (!kv.second.IsMap())
-      throw ModelError(path, lineOf(kv.second, pose.name), "expected a mapping of joint name to angle (rad)");
+      throw ModelError(path, yamlWhere(kv.second, pose.name), "expected a mapping of joint name to angle (rad)");
     for (const auto& joint : kv.second) {
       const auto name = joint.first.as<std::string>();
       double v = 0;
       if (!joint.second.IsScalar() || !YAML::convert<double>::decode(joint.second, v) || !std::isfinite(v))
-        throw ModelError(path, lineOf(joint.second, pose.name + "." + name), "expected a finite number (rad)");
+        throw ModelError(path, yamlWhere(joint.second, pose.name + "." + name), "expected a finite number (rad)");
       pose.joints[name] = v;
     }
     poses.push_back(std::move(pose));

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "twin/errors.h"
+#include "twin/yaml_file.h"
 
 namespace fs = std::filesystem;
 
@@ -22,12 +23,7 @@ struct Field {
   std::string path;  // e.g. mounts[0].parent
   const std::string& file;
 
-  std::string where() const {
-    const auto mark = node.Mark();
-    std::string s = "field '" + path + "'";
-    if (mark.line >= 0) s = "line " + std::to_string(mark.line + 1) + ": " + s;
-    return s;
-  }
+  std::string where() const { return yamlWhere(node, path); }
   [[noreturn]] void fail(const std::string& what) const { throw ModelError(file, where(), what); }
 
   Field operator[](const std::string& key) const {
@@ -121,7 +117,9 @@ CameraDesc camera(const Field& f) {
 // the entry for `source`, or an undefined field when a per-source map has
 // none (callers that need one then fail with the field's path).
 Field bySource(const Field& f, ModelSource source) {
-  if (!f.node.IsMap() || !(f.node["embedded"].IsDefined() || f.node["vendor"].IsDefined())) return f;
+  if (!f.node.IsDefined() || !f.node.IsMap() ||
+      !(f.node["embedded"].IsDefined() || f.node["vendor"].IsDefined()))
+    return f;
   f.allowOnly({"embedded", "vendor"});
   return f[toString(source)];
 }
@@ -160,14 +158,7 @@ std::string resolveRobotConfig(const std::string& name_or_path, const std::strin
 }
 
 RobotDescription loadRobotConfig(const std::string& path, const RobotConfigOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(path, "", "cannot open robot config");
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = loadYamlFile(path, "robot config");
   const Field top{root, "", path};
   top.allowOnly({"name", "description", "model_source", "base", "remove", "mounts", "groups",
                  "cameras", "frames"});
@@ -193,8 +184,7 @@ RobotDescription loadRobotConfig(const std::string& path, const RobotConfigOptio
   d.name = top["name"].text();
   d.sources.insert(d.sources.begin(), path);
 
-  if (top.has("remove") && bySource(top["remove"], source).node.IsDefined()) {
-    const Field remove = bySource(top["remove"], source);
+  if (const Field remove = bySource(top["remove"], source); remove.node.IsDefined()) {
     const auto links = remove.texts();
     for (std::size_t i = 0; i < links.size(); ++i) {
       try {

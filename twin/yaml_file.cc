@@ -15,8 +15,11 @@ YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
 }
 
 std::string yamlWhere(const YAML::Node& node, const std::string& field) {
-  const auto mark = node.Mark();
   std::string s = "field '" + field + "'";
+  // A field the file leaves out has no place in it (and yaml-cpp throws
+  // rather than give one).
+  if (!node.IsDefined()) return s;
+  const auto mark = node.Mark();
   if (mark.line >= 0) s = "line " + std::to_string(mark.line + 1) + ": " + s;
   return s;
 }

@@ -12,7 +12,7 @@ namespace egotwin::twin {
 // opened ("cannot open <what>") or parsed (with the line).
 YAML::Node loadYamlFile(const std::string& path, const std::string& what);
 
-// "line N: field 'F'" for a node (the line where the file gave one).
+// "line N: field 'F'" for a node; "field 'F'" alone for one the file leaves out.
 std::string yamlWhere(const YAML::Node& node, const std::string& field);
 
 }  // namespace egotwin::twin

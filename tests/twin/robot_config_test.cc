@@ -100,6 +100,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "cameras:\n  - name: ego\n    parent: zed_link\n    model: fisheye\n    width: 10\n"
                   "    height: 10\n    fx: .nan\n    fy: 1\n    cx: 1\n    cy: 1\n",
                   {"line 10", "cameras[0].fx", "finite"}},
+        BadConfig{"name: x\nbase: {}\n", {"field 'base.urdf'", "missing"}},
         BadConfig{"name: x\nbase: [\n", {"malformed YAML"}}));
 
 TEST(RobotConfig, UnknownPresetListsThePresets) {

@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+# FCL 0.7 (with libccd): the independent self-collision reference, tests and bench only.
+find_package(fcl REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
@@ -22,6 +24,7 @@ add_executable(egotwin_tests
   twin/kinematics_test.cc
   twin/bullet_world_test.cc
   twin/collision_audit_test.cc
+  twin/self_collision_fcl_test.cc
   twin/embedded_models_test.cc
   twin/human_hand_test.cc
   retarget/actions_test.cc
@@ -46,11 +49,13 @@ target_link_libraries(egotwin_tests PRIVATE egotwin_test_support ${orocos_kdl_LI
 # The importer tests write EgoDex episodes with HDF5's C API (as replay/ finds it).
 pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_tests PRIVATE PkgConfig::LIBHDF5)
+target_link_libraries(egotwin_tests PRIVATE fcl)
 add_dependencies(egotwin_tests egotwin)
 gtest_discover_tests(egotwin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-add_executable(egotwin-bench bench/egotwin_bench.cc bench/ik_bench.cc bench/retarget_bench.cc bench/replay_bench.cc)
+add_executable(egotwin-bench bench/egotwin_bench.cc bench/ik_bench.cc bench/retarget_bench.cc bench/replay_bench.cc
+  bench/audit_bench.cc)
 target_include_directories(egotwin-bench PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
-  ${KDL_PARSER_LIBRARY} CLI11::CLI11)
+  ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)
 set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,7 @@
 add_library(egotwin_twin
   bullet_world.cc
   collision_audit.cc
+  convex_decomposition.cc
   hand_poses.cc
   human_hand.cc
   kinematics.cc

@@ -1,20 +1,30 @@
 // Self-collision of a robot's own collision geometry: signed distances
-// between link pairs at a configuration, with Bullet's GJK/EPA on convex
-// pieces (one per URDF <collision>: a mesh's convex hull or a primitive).
+// between link pairs at a configuration. Each URDF <collision> is one or
+// more convex pieces: a primitive (a cylinder with a sphere of its radius
+// on each end is one capsule), or a mesh's convex decomposition (or its one
+// hull); closed forms for sphere and capsule pairs, GJK and EPA otherwise,
+// bounding spheres and boxes first. Where decomposed pieces may stand off
+// their meshes near a pair's nearest points, the meshes' triangles settle it.
 //
-// Ports: in  RobotModel, link poses from forwardKinematics();
+// Ports: in  RobotModel, link poses from forwardKinematics(), options
+//            (decomposition on or off, piece budget, cache folder, settling
+//            on the meshes), a per-stream CollisionCache;
 //        out per link pair: signed distance (negative: penetration depth)
 //            and the nearest points, in the root frame.
 // Called by the collision audit, the embedded-model checks and the server's
-// live warnings. Bullet headers stay in the .cc.
+// live warnings. Mesh decompositions come from twin/convex_decomposition.h,
+// read from its disk cache after the first build.
 #pragma once
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "twin/convex_decomposition.h"
 #include "twin/kinematics.h"
 #include "twin/robot_model.h"
 
@@ -25,6 +35,47 @@ struct LinkPairDistance {
   double distance = 0;  // m; < 0 when the pieces overlap (penetration depth)
   Eigen::Vector3d p_a = Eigen::Vector3d::Zero();  // nearest point on a, root frame
   Eigen::Vector3d p_b = Eigen::Vector3d::Zero();  // nearest point on b, root frame
+};
+
+struct SelfCollisionOptions {
+  // Meshes as a few convex pieces (a decomposition that follows their
+  // concave parts) rather than one hull each. Primitives are unaffected.
+  bool decompose_meshes = true;
+  ConvexDecompositionOptions decomposition;  // piece budget and tolerance per mesh
+  // Where decompositions are kept between runs: "" = the default folder
+  // (defaultDecompositionCacheDir()); disk_cache = false keeps none.
+  bool disk_cache = true;
+  std::string cache_dir;
+  // With decomposed meshes: a pair whose pieces may stand off the meshes
+  // by more than 0.05 mm at its nearest points, or that overlap by less
+  // than they may stand off, is settled on the meshes' own triangles (a
+  // tree of bounding spheres, exact triangle distances): its distance is
+  // then the meshes' distance, and it is in contact only where they cross.
+  bool exact_meshes = true;
+};
+
+// One convex piece of a link's geometry, as it is checked. Spheres and
+// capsules are a core (a point, a segment along z) swept by a radius; a
+// URDF cylinder with a sphere of its radius on each end is one capsule
+// between the spheres' centres (within 1 um of that union where the
+// file's rounded figures put a sphere a little off the end).
+struct CollisionPiece {
+  enum class Shape { kSphere, kCapsule, kBox, kCylinder, kConvex };
+  Shape shape = Shape::kSphere;
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // piece frame in the link frame
+  double radius = 0;       // m: sphere, capsule, cylinder
+  double half_length = 0;  // m: capsule core and cylinder, along the piece's z
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // m: box, along the piece's axes
+  std::vector<Eigen::Vector3d> vertices;                   // m, piece frame: convex (its hull's vertices)
+  std::vector<std::array<int, 3>> triangles;               // convex: the hull's faces, outward, into vertices
+};
+
+// What building the pieces took.
+struct SelfCollisionBuildStats {
+  int meshes = 0;           // distinct meshes among the links' collisions
+  int decomposed = 0;       // of those, decomposed in this build
+  int from_cache = 0;       // of those, read from the disk cache
+  double max_deviation = 0;  // m: the farthest any mesh's pieces stand off it
 };
 
 // Temporal coherence for one stream of frames (teleop moves little from
@@ -41,8 +92,10 @@ class CollisionCache {
  private:
   friend class SelfCollision;
   const void* owner = nullptr;  // the pair list it was built for
-  std::vector<double> bound;            // per pair, m (-inf: unknown)
-  std::vector<double> motion_a, motion_b;  // per pair, the links' motion sums when bound was taken
+  // Per pair: its lower bound plus its links' motion sums when the bound
+  // was taken (m; -inf: unknown), and whether both links are one hand's.
+  std::vector<double> key;
+  std::vector<unsigned char> same_hand;
   // Per link: last pose and summed motion bound (m), in the world and
   // relative to the link's hand root (the same outside hands).
   std::vector<Eigen::Isometry3d> last_world, last_hand;
@@ -56,7 +109,7 @@ class SelfCollision {
   // one rigid body (joined by fixed joints) and links of two rigid bodies
   // joined by one movable joint: their pieces meet at the joint by design
   // (MuJoCo's parent-child filter).
-  explicit SelfCollision(std::shared_ptr<const RobotModel> model);
+  explicit SelfCollision(std::shared_ptr<const RobotModel> model, const SelfCollisionOptions& options = {});
   ~SelfCollision();
   SelfCollision(const SelfCollision&) = delete;
   SelfCollision& operator=(const SelfCollision&) = delete;
@@ -65,6 +118,9 @@ class SelfCollision {
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
   // Whether the pair is one that pairs() checks (in either order).
   bool checks(int link_a, int link_b) const;
+  // A link's convex pieces (empty for a link without collision geometry).
+  const std::vector<CollisionPiece>& pieces(int link) const;
+  const SelfCollisionBuildStats& buildStats() const;
 
   // Signed distance between two links' geometry, any two links with geometry.
   LinkPairDistance distance(const KinematicsData& data, int link_a, int link_b) const;
@@ -78,6 +134,7 @@ class SelfCollision {
 
  private:
   struct Impl;
+  bool settle(const KinematicsData& data, int a, int b, double cutoff, int wa, int wb, LinkPairDistance& d) const;
   std::shared_ptr<const RobotModel> model_;
   std::unique_ptr<Impl> impl_;
   std::vector<std::pair<int, int>> pairs_;

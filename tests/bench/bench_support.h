@@ -39,5 +39,6 @@ nlohmann::json benchTwin();
 nlohmann::json benchIk();
 nlohmann::json benchRetarget();
 nlohmann::json benchReplay();
+nlohmann::json benchAudit();
 
 }  // namespace egotwin::bench

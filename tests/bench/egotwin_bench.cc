@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
       {"twin", egotwin::bench::benchTwin},
       {"ik", egotwin::bench::benchIk},
       {"retarget", egotwin::bench::benchRetarget},
-      {"replay", egotwin::bench::benchReplay}};
+      {"replay", egotwin::bench::benchReplay},
+      {"audit", egotwin::bench::benchAudit}};
   CLI::App app{"egotwin-bench: the project's benchmarks"};
   std::string name;
   bool as_json = false;

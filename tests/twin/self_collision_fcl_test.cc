@@ -1,0 +1,240 @@
+// SelfCollision against FCL 0.7: on the vendor DG-5F, contacts and distances
+// against FCL on the exact collision meshes (BVH, OBBRSS), penetration
+// depths against FCL's own GJK/EPA (libccd) on the same convex pieces; on
+// the embedded models' primitives, distances and depths against FCL's
+// shapes; and the decomposition's disk cache.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "tests/support/fcl_reference.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
+#include "twin/convex_decomposition.h"
+#include "twin/self_collision.h"
+#include "twin/urdf_loader.h"
+
+namespace egotwin::twin {
+namespace {
+
+const char* kRightHand = "tesollo_dg5f/dg5f_right.urdf";
+
+std::shared_ptr<const RobotModel> vendorHand() { return test::vendorUrdf(kRightHand); }
+
+// One SelfCollision of the vendor hand for the whole suite (its first build
+// decomposes the meshes, or reads them from the cache folder).
+const SelfCollision& vendorGeometry() {
+  static const SelfCollision sc(vendorHand());
+  return sc;
+}
+
+// 300 configurations of the right hand, half uniform in its limits, half
+// random glove values through manus_dg5f_egopi: the link pairs in contact
+// against FCL's collide() on the meshes, and for pairs FCL finds apart
+// within 2 cm, the distance against FCL's mesh distance.
+TEST(SelfCollisionFcl, ContactsAndDistancesMatchFclOnTheVendorMeshes) {
+  EGOTWIN_REQUIRE_VENDOR();
+  const SelfCollision& sc = vendorGeometry();
+  const auto qs = test::dg5fConfigurations(vendorHand(), 300, 20261215);
+  const test::FclComparison c = test::compareWithFcl(sc, qs, 0.02, 2);
+  RecordProperty("pairs", static_cast<int>(sc.pairs().size()));
+  RecordProperty("fcl_contacts", static_cast<int>(c.fcl_contacts));
+  RecordProperty("our_contacts", static_cast<int>(c.our_contacts));
+  RecordProperty("precision", std::to_string(c.precision()));
+  RecordProperty("recall", std::to_string(c.recall()));
+  RecordProperty("max_separated_error_mm", std::to_string(c.max_separated_error * 1e3));
+  RecordProperty("contained_pairs", static_cast<int>(c.contained));
+  RecordProperty("fcl_ms_per_pose", std::to_string(c.fcl_seconds * 1e3 / c.configurations));
+  RecordProperty("ours_ms_per_pose", std::to_string(c.our_seconds * 1e3 / c.configurations));
+  EXPECT_GT(c.fcl_contacts, 1000);  // DG-5F poses collide a lot: the figures mean something
+  EXPECT_GT(c.separated_near, 1000);
+  EXPECT_GE(c.precision(), 0.95) << "worst false contact: " << c.worst_false_contact;
+  EXPECT_GE(c.recall(), 0.95) << "worst missed contact: " << c.worst_missed_contact;
+  EXPECT_LE(c.max_separated_error, 0.5e-3) << "worst: " << c.worst_separated;
+}
+
+TEST(SelfCollisionFcl, PenetrationDepthsMatchFclGjkEpaOnTheSamePieces) {
+  EGOTWIN_REQUIRE_VENDOR();
+  // The pieces alone (no settling on the meshes): their GJK/EPA against FCL's.
+  SelfCollisionOptions pieces_only;
+  pieces_only.exact_meshes = false;
+  const SelfCollision sc(vendorHand(), pieces_only);
+  const test::FclPieces pieces = test::fclPieces(sc);
+  const auto qs = test::dg5fConfigurations(vendorHand(), 40, 7);
+  KinematicsData data(sc.model());
+  std::vector<LinkPairDistance> close;
+  int penetrating = 0, separated = 0;
+  double worst_depth = 0, worst_gap = 0;
+  for (const auto& q : qs) {
+    forwardKinematics(sc.model(), q, data);
+    sc.closePairs(data, sc.pairs(), 0.005, close);
+    for (const auto& d : close) {
+      const double theirs = test::fclPieceDistance(pieces, data, d.link_a, d.link_b);
+      const double error = std::abs(d.distance - theirs);
+      if (d.distance < 0) {
+        ++penetrating;
+        worst_depth = std::max(worst_depth, error);
+      } else {
+        ++separated;
+        worst_gap = std::max(worst_gap, error);
+      }
+      // libccd's GJK misjudges polytopes within ~10 um of touching (an
+      // exact separating-axis test and Bullet side with ours there).
+      const double tolerance = std::abs(theirs) < 2e-5 ? 2e-5 : 2e-6;
+      ASSERT_NEAR(d.distance, theirs, tolerance) << sc.model().link_name[d.link_a] << " / "
+                                                 << sc.model().link_name[d.link_b];
+      // The nearest points are on the pieces and as far apart as the distance.
+      EXPECT_NEAR((d.p_a - d.p_b).norm(), std::abs(d.distance), 1e-6);
+    }
+  }
+  RecordProperty("penetrating_pairs", penetrating);
+  RecordProperty("worst_depth_difference_um", std::to_string(worst_depth * 1e6));
+  RecordProperty("worst_distance_difference_um", std::to_string(worst_gap * 1e6));
+  EXPECT_GT(penetrating, 200);
+  EXPECT_GT(separated, 20);
+}
+
+TEST(SelfCollisionFcl, OpenHandAtZeroHasNoContacts) {
+  EGOTWIN_REQUIRE_VENDOR();
+  const auto model = vendorHand();
+  const SelfCollision& sc = vendorGeometry();
+  KinematicsData data(*model);
+  forwardKinematics(*model, Eigen::VectorXd::Zero(model->nq), data);
+  for (const auto& d : sc.closePairs(data, 0))
+    ADD_FAILURE() << model->link_name[d.link_a] << " touches " << model->link_name[d.link_b] << " ("
+                  << d.distance * 1e3 << " mm) at q = 0";
+  // FCL on the meshes agrees: nothing touches.
+  const auto c = test::compareWithFcl(sc, {Eigen::VectorXd::Zero(model->nq)});
+  EXPECT_EQ(c.fcl_contacts, 0);
+  // One hull per mesh is not enough: the base's and palm's hulls swallow the thumb.
+  SelfCollisionOptions hulls;
+  hulls.decompose_meshes = false;
+  const SelfCollision plain(model, hulls);
+  std::set<std::string> touching;
+  for (const auto& d : plain.closePairs(data, 0)) touching.insert(model->link_name[d.link_a] + "/" + model->link_name[d.link_b]);
+  EXPECT_TRUE(touching.count("rl_dg_palm/rl_dg_1_2") || touching.count("rl_dg_base/rl_dg_1_2") ||
+              touching.count("rl_dg_palm/rl_dg_1_3") || touching.count("rl_dg_base/rl_dg_1_1"))
+      << ::testing::PrintToString(touching);
+}
+
+TEST(SelfCollisionFcl, EmbeddedPrimitivesMatchFclShapes) {
+  // Spheres, capsules and boxes: our closed forms and GJK/EPA against FCL's.
+  const auto model = test::preset("r1pro_tesollo");
+  const SelfCollision sc(model);
+  const test::FclPieces pieces = test::fclPieces(sc);
+  std::mt19937 rng(11);
+  KinematicsData data(*model);
+  std::vector<LinkPairDistance> close;
+  int penetrating = 0, compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    forwardKinematics(*model, test::randomConfiguration(*model, rng, 0.1), data);
+    sc.closePairs(data, sc.pairs(), 0.01, close);
+    for (const auto& d : close) {
+      const double theirs = test::fclPieceDistance(pieces, data, d.link_a, d.link_b);
+      if (std::isnan(theirs)) continue;  // FCL has no exact depth for this overlap
+      ASSERT_NEAR(d.distance, theirs, 1e-6) << model->link_name[d.link_a] << " / " << model->link_name[d.link_b];
+      penetrating += d.distance < 0;
+      ++compared;
+    }
+  }
+  RecordProperty("compared", compared);
+  RecordProperty("penetrating", penetrating);
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(penetrating, 20);
+}
+
+TEST(SelfCollisionFcl, DecompositionOnlyTouchesMeshes) {
+  // The embedded models are primitives: the option changes nothing.
+  for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
+    const auto model = test::preset(preset);
+    SelfCollisionOptions off;
+    off.decompose_meshes = false;
+    const SelfCollision on(model), hulls(model, off);
+    EXPECT_EQ(on.buildStats().meshes, 0) << preset;
+    std::mt19937 rng(5);
+    KinematicsData data(*model);
+    for (int k = 0; k < 20; ++k) {
+      forwardKinematics(*model, test::randomConfiguration(*model, rng, 0.2), data);
+      const auto a = on.closePairs(data, 0.01), b = hulls.closePairs(data, 0.01);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].distance, b[i].distance);
+    }
+  }
+}
+
+TEST(SelfCollisionFcl, DecompositionCacheIsReadBackAndSurvivesCorruption) {
+  EGOTWIN_REQUIRE_VENDOR();
+  const auto model = vendorHand();
+  const auto& mesh = *model->link_collisions[model->linkIndex("rl_dg_2_4")].at(0).mesh;
+  test::TempDir dir;
+  const ConvexDecompositionOptions options;
+  bool hit = true;
+  const ConvexDecomposition first = cachedDecomposition(mesh, options, dir.path().string(), &hit);
+  EXPECT_FALSE(hit);
+  ASSERT_GT(first.pieces.size(), 1u);
+  const std::string path = decompositionCachePath(mesh, options, dir.path().string());
+  ASSERT_TRUE(std::filesystem::exists(path));
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1) << "no temporary files left behind";
+
+  auto same = [&](const ConvexDecomposition& d) {
+    ASSERT_EQ(d.pieces.size(), first.pieces.size());
+    for (std::size_t i = 0; i < d.pieces.size(); ++i) {
+      ASSERT_EQ(d.pieces[i].vertices.size(), first.pieces[i].vertices.size());
+      for (std::size_t k = 0; k < d.pieces[i].vertices.size(); ++k)
+        EXPECT_EQ(d.pieces[i].vertices[k], first.pieces[i].vertices[k]);
+    }
+  };
+  const ConvexDecomposition second = cachedDecomposition(mesh, options, dir.path().string(), &hit);
+  EXPECT_TRUE(hit);
+  same(second);
+
+  // Other options: another entry.
+  ConvexDecompositionOptions fewer;
+  fewer.max_pieces = 2;
+  EXPECT_NE(decompositionCachePath(mesh, fewer, dir.path().string()), path);
+
+  // A flipped byte or a cut-off file is ignored and rebuilt.
+  for (int damage = 0; damage < 2; ++damage) {
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    if (damage == 0) bytes[bytes.size() / 2] ^= 0x40;
+    else bytes.resize(bytes.size() / 3);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    const ConvexDecomposition again = cachedDecomposition(mesh, options, dir.path().string(), &hit);
+    EXPECT_FALSE(hit) << "damage " << damage;
+    same(again);
+    cachedDecomposition(mesh, options, dir.path().string(), &hit);
+    EXPECT_TRUE(hit) << "rewritten after damage " << damage;
+  }
+
+  // SelfCollision keeps and reads its meshes' entries in the folder it is given.
+  const std::string stl = test::vendorFile(
+      "tesollo_dg5f/dg5f_description/meshes/dg5f_right/collision/rl_dg_2_4_c.STL");
+  const std::string urdf = R"(<robot name="probe">
+    <link name="a"><collision><geometry><mesh filename=")" + stl + R"("/></geometry></collision></link>
+    <link name="b"><collision><origin xyz="0 0.03 0"/><geometry><mesh filename=")" + stl + R"("/></geometry></collision></link>
+    <joint name="j" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  </robot>)";
+  const auto probe = compile(parseUrdf(urdf, (dir.path() / "probe.urdf").string(), {}));
+  SelfCollisionOptions in_dir;
+  in_dir.cache_dir = dir.path().string();
+  const SelfCollision sc(probe, in_dir);
+  EXPECT_EQ(sc.buildStats().meshes, 1);
+  EXPECT_EQ(sc.buildStats().from_cache, 1);
+  EXPECT_EQ(sc.pieces(0).size(), first.pieces.size());
+  in_dir.decomposition.max_pieces = 3;
+  const SelfCollision other(probe, in_dir);
+  EXPECT_EQ(other.buildStats().decomposed, 1);
+  EXPECT_LE(other.pieces(0).size(), 3u);
+}
+
+}  // namespace
+}  // namespace egotwin::twin

@@ -14,6 +14,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(EGOTWIN_BUILD_TESTS "Build the test suite and the benchmark program" ON)
+option(EGOTWIN_WITH_EGL "Build the EGL/OpenGL renderer (render/renderer.h); off: everything else still builds" ON)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -27,6 +28,29 @@ find_package(tinyxml2 REQUIRED)
 # must see BT_USE_DOUBLE_PRECISION, which the imported target carries.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# OpenCV, only the modules named. Debian ships OpenCVConfig.cmake in the
+# libopencv-dev metapackage (every module); with the per-module -dev
+# packages alone the libraries are found one by one.
+find_package(OpenCV QUIET COMPONENTS core imgproc calib3d imgcodecs videoio)
+if(OpenCV_FOUND)
+  add_library(egotwin_opencv INTERFACE)
+  target_link_libraries(egotwin_opencv INTERFACE ${OpenCV_LIBS})
+  target_include_directories(egotwin_opencv INTERFACE ${OpenCV_INCLUDE_DIRS})
+else()
+  find_path(EGOTWIN_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  add_library(egotwin_opencv INTERFACE)
+  target_include_directories(egotwin_opencv INTERFACE ${EGOTWIN_OPENCV_INCLUDE_DIR})
+  foreach(module core imgproc calib3d imgcodecs videoio)
+    find_library(EGOTWIN_OPENCV_${module} opencv_${module} REQUIRED)
+    target_link_libraries(egotwin_opencv INTERFACE ${EGOTWIN_OPENCV_${module}})
+  endforeach()
+endif()
+find_package(meshoptimizer REQUIRED)
+if(EGOTWIN_WITH_EGL)
+  # glvnd's libOpenGL (GL without GLX) and libEGL.
+  set(OpenGL_GL_PREFERENCE GLVND)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+endif()
 
 # Where the CLI looks for assets/ when EGOTWIN_ASSETS is unset and no
 # installed copy sits beside the executable.

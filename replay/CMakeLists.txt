@@ -8,6 +8,7 @@ add_library(egotwin_replay
   log_io.cc
   map_sample.cc
   output_files.cc
+  parquet_writer.cc
   replay_engine.cc
   replay_report.cc
   robot_loading.cc
@@ -16,6 +17,10 @@ add_library(egotwin_replay
 )
 target_link_libraries(egotwin_replay
   PUBLIC egotwin_twin egotwin_retarget egotwin_render nlohmann_json::nlohmann_json)
+# Rendering a replay needs the GL renderer (render/CMakeLists.txt).
+if(EGOTWIN_WITH_EGL)
+  target_sources(egotwin_replay PRIVATE render_job.cc)
+endif()
 # HDF5's C library reads EgoDex episodes (replay/importers.cc); its headers stay
 # private. Through pkg-config: FindHDF5's C component try-compiles a .c file,
 # which a CXX-only project cannot.

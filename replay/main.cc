@@ -3,7 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
+#include <sstream>
 #include <functional>
 #include <iostream>
 
@@ -14,6 +17,11 @@
 #include "replay/inspect.h"
 #include "replay/log_input.h"
 #include "replay/replay_report.h"
+#if EGOTWIN_HAVE_EGL
+#include "render/egl_context.h"
+#include "replay/render_job.h"
+#endif
+#include "twin/task_scene.h"
 #include "replay/synthetic_operator.h"
 #include "replay/map_sample.h"
 #include "replay/output_files.h"
@@ -180,36 +188,54 @@ struct ReplayArgs {
   bool no_limit_rows = false;
 };
 
-int runReplay(const ReplayArgs& a) {
+// What replay, render and export share: the log, the robot, both hand
+// maps and the wrist calibration, ready for a Replay.
+struct PreparedReplay {
+  egotwin::replay::TeleopLog log;
+  std::shared_ptr<const egotwin::twin::RobotModel> model;
+  std::string mapping_name;
+  std::array<std::shared_ptr<const egotwin::retarget::HandMap>, 2> maps;
+  egotwin::retarget::WristCalibration calibration;
+  egotwin::replay::ReplayOptions options;
+};
+
+PreparedReplay prepareReplay(const ReplayArgs& a) {
   namespace rp = egotwin::replay;
   namespace rt = egotwin::retarget;
   using egotwin::twin::HandSide;
+  PreparedReplay p;
   const std::string assets = rp::findAssetsDir();
   rp::LogReadReport read_report;
-  const rp::TeleopLog log = a.log.open(&read_report);
+  p.log = a.log.open(&read_report);
   for (const auto& w : read_report.warnings) std::cerr << "egotwin: warning: " << w << "\n";
   RobotRequest request = a.robot;
-  if (request.robot.empty()) request.robot = log.meta.robot.empty() ? "r1pro_tesollo" : log.meta.robot;
-  const auto model = rp::loadRobot(request);
-  const bool gloves = !log.glove[0].empty() || !log.glove[1].empty();
+  if (request.robot.empty()) request.robot = p.log.meta.robot.empty() ? "r1pro_tesollo" : p.log.meta.robot;
+  p.model = rp::loadRobot(request);
+  const bool gloves = !p.log.glove[0].empty() || !p.log.glove[1].empty();
   const std::string mapping =
       !a.mapping.empty() ? a.mapping
-                         : rp::defaultHandMap(*model, gloves ? rt::HandMapInput::kManus : rt::HandMapInput::kKeypointAngles,
+                         : rp::defaultHandMap(*p.model, gloves ? rt::HandMapInput::kManus : rt::HandMapInput::kKeypointAngles,
                                               assets + "/maps");
   const rt::HandMapConfig config = rt::loadHandMap(rt::resolveHandMap(mapping, assets + "/maps"));
-  std::array<std::shared_ptr<const rt::HandMap>, 2> maps;
+  p.mapping_name = config.name;
   for (HandSide side : {HandSide::kLeft, HandSide::kRight})
     if (a.hands == "both" || a.hands == egotwin::twin::toString(side))
-      maps[rp::TeleopLog::index(side)] = std::make_shared<rt::HandMap>(config, model, side);
-  const rt::WristCalibration calibration = rt::loadWristCalibration(
-      a.calibration.empty() ? assets + "/calibration/quest_r1pro.yaml" : a.calibration);
-  rp::ReplayOptions options;
-  options.physics = !a.no_physics;
-  options.hand_self_contact = !a.no_self_contact;
-  options.solver_iterations = a.solver_iterations;
-  options.limit_rows = !a.no_limit_rows;
-  rp::Replay replay(model, maps, calibration, options);
-  const rp::Timeline timeline(log, a.rate);
+      p.maps[rp::TeleopLog::index(side)] = std::make_shared<rt::HandMap>(config, p.model, side);
+  p.calibration = rt::loadWristCalibration(a.calibration.empty() ? assets + "/calibration/quest_r1pro.yaml"
+                                                                  : a.calibration);
+  p.options.physics = !a.no_physics;
+  p.options.hand_self_contact = !a.no_self_contact;
+  p.options.solver_iterations = a.solver_iterations;
+  p.options.limit_rows = !a.no_limit_rows;
+  return p;
+}
+
+int runReplay(const ReplayArgs& a) {
+  namespace rp = egotwin::replay;
+  const PreparedReplay p = prepareReplay(a);
+  const auto& model = p.model;
+  rp::Replay replay(p.model, p.maps, p.calibration, p.options);
+  const rp::Timeline timeline(p.log, a.rate);
   rp::ReplayReport report(replay, timeline, fs::path(a.log.log).filename().string());
   Progress progress("replay", timeline.frameCount());
   replay.run(timeline, [&](const rp::ReplayFrame& f) {
@@ -219,7 +245,7 @@ int runReplay(const ReplayArgs& a) {
   report.write(a.out);
   const auto summary = report.summary();
   std::cout << "replayed " << summary["frames"] << " frames (" << summary["duration_s"].get<double>() << " s) of "
-            << a.log.log << " on " << model->name << " with " << config.name << "\n";
+            << a.log.log << " on " << model->name << " with " << p.mapping_name << "\n";
   for (const char* side : {"left", "right"}) {
     const auto& s = summary["sides"][side];
     std::cout << "  " << side << ": IK success " << s["ik_success"].get<double>() * 100 << "% of "
@@ -228,6 +254,75 @@ int runReplay(const ReplayArgs& a) {
   }
   std::cout << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
   return 0;
+}
+
+struct RenderArgs {
+  ReplayArgs replay;
+  std::string scene = "auto";  // a scene name, a file, auto (the log's task) or none
+  std::string cameras;         // comma-separated; empty: all
+  std::string overlay = "skeleton";
+  int every = 10;
+  bool human = false;
+  bool no_video = false;
+  bool no_images = false;
+  double lod = 1.0;
+};
+
+// The scene file a --scene value names, or "" for none.
+std::string resolveScene(const std::string& scene, const egotwin::replay::TeleopLog& log) {
+  const std::string dir = egotwin::replay::findAssetsDir() + "/scenes";
+  if (scene == "none") return "";
+  if (scene == "auto") {
+    const auto it = log.meta.extra.find("scenario");
+    if (it == log.meta.extra.end()) return "";
+    std::string name = it->second;
+    std::replace(name.begin(), name.end(), '-', '_');
+    return fs::exists(dir + "/" + name + ".yaml") ? dir + "/" + name + ".yaml" : "";
+  }
+  if (fs::exists(scene) && !fs::is_directory(scene)) return scene;
+  if (fs::exists(dir + "/" + scene + ".yaml")) return dir + "/" + scene + ".yaml";
+  std::string names;
+  for (const auto& n : egotwin::twin::sceneNames(dir)) names += (names.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("no scene '" + scene + "'; the shipped scenes: " + names +
+                              " (or a scene file, auto, none)");
+}
+
+int runRender(const RenderArgs& a) {
+#if EGOTWIN_HAVE_EGL
+  namespace rp = egotwin::replay;
+  const PreparedReplay p = prepareReplay(a.replay);
+  const std::string scene_file = resolveScene(a.scene, p.log);
+  std::optional<egotwin::twin::TaskScene> scene;
+  if (!scene_file.empty()) scene = egotwin::twin::loadTaskScene(scene_file);
+  std::string why;
+  if (!egotwin::render::eglAvailable(&why)) throw std::runtime_error("rendering needs EGL and OpenGL 3.3: " + why);
+  const egotwin::render::EglContext context;
+  rp::RenderJobOptions options;
+  options.every = a.every;
+  options.video = !a.no_video;
+  options.images = !a.no_images;
+  options.frame.skeleton = a.overlay == "skeleton";
+  options.frame.human = a.human;
+  options.frame.renderer.lod_ratio = a.lod;
+  if (!a.cameras.empty()) {
+    std::stringstream list(a.cameras);
+    for (std::string c; std::getline(list, c, ',');)
+      if (!c.empty()) options.frame.cameras.push_back(c);
+  }
+  rp::Replay replay(p.model, p.maps, p.calibration, p.options);
+  const rp::Timeline timeline(p.log, a.replay.rate);
+  Progress progress("render", (timeline.frameCount() + a.every - 1) / std::max(a.every, 1));
+  const auto summary = rp::runRenderJob(p.model, replay, timeline, scene ? &*scene : nullptr, context, options,
+                                        a.replay.out, [&](std::size_t done, std::size_t) { progress.update(done); });
+  std::cout << "rendered " << summary["frames"] << " frames of " << a.replay.log.log << " on " << p.model->name
+            << (scene ? " in the " + scene->name + " scene" : std::string()) << " with " << context.renderer()
+            << " (" << summary["frames_per_s"].get<double>() << " frames/s)\n";
+  std::cout << "  wrote " << a.replay.out << "/: per camera <camera>_NNNNNN.png, _depth_ (mm), _seg_, "
+            << "<camera>.mp4, <camera>.yaml" << (a.human ? ", and the human_ views" : "") << ", summary.json\n";
+  return 0;
+#else
+  throw std::runtime_error("this egotwin was built without EGL (EGOTWIN_WITH_EGL=OFF): rendering is unavailable");
+#endif
 }
 
 struct AuditArgs {
@@ -444,6 +539,44 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--out", replay.out, "output folder")->required();
   addModelSourceOption(replay_cmd, replay.robot.model_source);
   replay_cmd->callback([&] { command = [&] { return runReplay(replay); }; });
+
+  RenderArgs render;
+  auto* render_cmd = app.add_subcommand(
+      "render", "replay a log and render the robot's cameras headless (EGL): colour, depth, segmentation, "
+                "finger skeletons, MP4s");
+  addLogOptions(render_cmd, render.replay.log);
+  render_cmd->add_option("--robot", render.replay.robot.robot,
+                         "robot preset or config (default: the log's robot, else r1pro_tesollo)");
+  render_cmd->add_option("--mapping", render.replay.mapping, "hand map preset or file (default: the robot's)");
+  render_cmd->add_option("--calibration", render.replay.calibration,
+                         "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
+  render_cmd->add_option("--scene", render.scene,
+                         "task scene: a name in assets/scenes (tomato_sorting, boxing, packaging), a scene file, "
+                         "auto (the log's task, if a scene has its name) or none")
+      ->capture_default_str();
+  render_cmd->add_option("--cameras", render.cameras,
+                         "cameras to render, comma-separated (default: all the robot config names: ego, "
+                         "left_wrist, right_wrist)");
+  render_cmd->add_option("--overlay", render.overlay, "skeleton (the finger skeletons) or none")
+      ->check(CLI::IsMember({"skeleton", "none"}))
+      ->capture_default_str();
+  render_cmd->add_option("--every", render.every, "render every N-th frame of the replay clock")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  render_cmd->add_flag("--human", render.human,
+                       "also render the human embodiment: the human hand model (glove angles at the controller's "
+                       "wrist pose, or the log's keypoints) without the robot, from the same cameras");
+  render_cmd->add_option("--lod", render.lod,
+                         "draw meshes simplified to this fraction of their triangles (1: full meshes)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  render_cmd->add_flag("--no-video", render.no_video, "no MP4s");
+  render_cmd->add_flag("--no-images", render.no_images, "no per-frame PNGs");
+  render_cmd->add_option("--rate", render.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
+  render_cmd->add_flag("--no-physics", render.replay.no_physics, "kinematic replay: the achieved q is the target");
+  render_cmd->add_option("--out", render.replay.out, "output folder")->required();
+  addModelSourceOption(render_cmd, render.replay.robot.model_source);
+  render_cmd->callback([&] { command = [&] { return runRender(render); }; });
 
   AuditArgs audit;
   auto* audit_cmd = app.add_subcommand(

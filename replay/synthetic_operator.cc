@@ -179,11 +179,27 @@ HandAngles tripodGrasp(const twin::HumanHandModel& model) {
 }
 
 // ---------------------------------------------------------------------------
-// Wrist poses in the head frame (robot axes: +x forward, +y left, +z up).
+// Wrist poses in the layout frame (robot axes: +x forward, +y left, +z up).
 
 // The robot's head frame sits at the ZED Mini's left lens, 6 cm left of the
 // torso's midline: the task layouts are centred on the midline.
-constexpr double kMidline = -0.06;  // m, y of the torso's midline in the head frame
+constexpr double kMidline = -0.06;  // m, y of the torso's midline in the head (and layout) frame
+
+// The layouts below are written in a layout frame L: the head frame pitched
+// up by 28 degrees, its origin 6 cm behind and 2 cm above the head along
+// L's axes. An operator looks at the work: in the head frame the wrists come
+// out about 20 degrees below the view direction and the objects under them
+// within the ZED Mini's vertical field of view (27 degrees either side of
+// its axis at HD720, fy = 700 px), as in the paper's ego images, while every
+// wrist stays inside the R1 Pro arms' reach (IK converges on all frames of
+// the shipped logs).
+constexpr double kLayoutPitchDeg = 28;
+Eigen::Isometry3d layoutInHead() {
+  Eigen::Isometry3d X_HL = Eigen::Isometry3d::Identity();
+  X_HL.linear() = Eigen::AngleAxisd(-kLayoutPitchDeg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  X_HL.translation() = X_HL.linear() * Eigen::Vector3d(-0.06, 0, 0.02);
+  return X_HL;
+}
 
 // The hand frame H: x where the fingers point, z out of the thumb side of a
 // hand held as for a handshake, y = z × x (the palm side of a right hand).
@@ -220,7 +236,7 @@ Eigen::Isometry3d wristPose(HandSide side, const Eigen::Vector3d& p_HeadWrist, d
 // The script: steps on one clock, each moving some hands to new targets.
 
 struct HandTarget {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // m, wrist in the head frame
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // m, wrist in the layout frame
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   HandAngles shape{};  // rad
 };
@@ -339,7 +355,7 @@ Eigen::Isometry3d isometry(const HandTarget& t) {
 }
 
 // ---------------------------------------------------------------------------
-// The scenarios. Positions are wrists (arm_link7) in the head frame, m; the
+// The scenarios. Positions are wrists (arm_link7) in the layout frame, m; the
 // table top lies 0.56 m below the head and the objects 0.35-0.50 m ahead of
 // it. Grasping wrists sit 0.13-0.16 m above an object's centre and 6-8 cm
 // behind it, the fingers pointing 45-55 deg down.
@@ -411,7 +427,7 @@ Task handExercise(const twin::HumanHandModel& hand) {
 // this one reaches.
 struct PickPlace {
   HandSide side;
-  Eigen::Vector3d grasp, place;  // m, wrists in the head frame
+  Eigen::Vector3d grasp, place;  // m, wrists in the layout frame
   HandAngles grip;
   std::string reach_label, grasp_label, carry_label, release_label;
   double pitch_deg = 50, pronation_deg = 75, inward_deg = 10;
@@ -677,7 +693,7 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
     return h;
   };
   auto controllerAt = [&](HandSide side, const HandTarget& h) {
-    return retarget::controllerForWrist(calibration, side, isometry(h));
+    return retarget::controllerForWrist(calibration, side, layoutInHead() * isometry(h));
   };
 
   for (HandSide side : kSides) {

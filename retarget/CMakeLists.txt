@@ -4,6 +4,7 @@ add_library(egotwin_retarget
   dg5f_angles.cc
   fingertip_retarget.cc
   hand_map.cc
+  hand_skeleton.cc
   keypoint_angles.cc
   manus.cc
   wrist_pose.cc

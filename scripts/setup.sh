@@ -16,7 +16,18 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev libtinyxml-dev libfcl-dev
   # log importers (EgoDex HDF5) and their reference reader in tests
   libhdf5-dev python3-h5py
+  # rendering: EGL + GL (Mesa llvmpipe where there is no GPU), OpenCV, levels of detail, video
+  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libmeshoptimizer-dev ffmpeg
 )
+
+# Node.js runs hyparquet, the independent reader of our Parquet files in the
+# tests. Many machines carry a Node.js of their own (with npm): Debian's only
+# where there is none.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 if [[ $(id -u) -ne 0 ]]; then
   echo "setup.sh: run as root (it calls apt-get)" >&2
@@ -30,10 +41,21 @@ done
 
 if (( ${#missing[@]} == 0 )); then
   echo "setup.sh: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "setup.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The tests' Parquet readers (tests/support/node, hyparquet and parquet-wasm)
+# into npm's cache, so that their `npm ci` into the build folder needs no
+# network; the tests skip, saying why, without them.
+readers="$(mktemp -d)"
+cp "$(dirname "$0")"/../tests/support/node/package{,-lock}.json "$readers"/
+if npm ci --prefix "$readers" --no-audit --no-fund >/dev/null 2>&1; then
+  echo "setup.sh: the Parquet readers are in npm's cache"
+else
+  echo "setup.sh: could not cache the Parquet readers (their tests skip offline)" >&2
+fi
+rm -rf "$readers"

@@ -27,6 +27,7 @@ add_executable(egotwin_tests
   twin/self_collision_fcl_test.cc
   twin/embedded_models_test.cc
   twin/human_hand_test.cc
+  twin/task_scene_test.cc
   retarget/actions_test.cc
   retarget/arm_ik_test.cc
   retarget/dg5f_angles_test.cc
@@ -36,9 +37,13 @@ add_executable(egotwin_tests
   retarget/wrist_pose_test.cc
   retarget/xr_frames_test.cc
   render/camera_projection_test.cc
+  render/camera_unprojection_test.cc
+  render/scene_test.cc
+  render/skeleton_overlay_test.cc
   replay/cli_test.cc
   replay/cli_replay_test.cc
   replay/log_io_test.cc
+  replay/parquet_writer_test.cc
   replay/timeline_test.cc
   replay/importers_test.cc
   replay/synthetic_operator_test.cc
@@ -51,6 +56,18 @@ pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_tests PRIVATE PkgConfig::LIBHDF5)
 target_link_libraries(egotwin_tests PRIVATE fcl)
 add_dependencies(egotwin_tests egotwin)
+# hyparquet and parquet-wasm under Node.js read back what replay/parquet_writer
+# writes; the test installs them here from the lock file (npm ci) and skips
+# without node.
+set(EGOTWIN_PARQUET_READER_DIR "${CMAKE_CURRENT_BINARY_DIR}/parquet-reader")
+foreach(file package.json package-lock.json read_parquet.mjs read_parquet_arrow.mjs)
+  configure_file(support/node/${file} "${EGOTWIN_PARQUET_READER_DIR}/${file}" COPYONLY)
+endforeach()
+set_source_files_properties(replay/parquet_writer_test.cc PROPERTIES
+  COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
+if(EGOTWIN_WITH_EGL)
+  target_sources(egotwin_tests PRIVATE render/renderer_test.cc)
+endif()
 gtest_discover_tests(egotwin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(egotwin-bench bench/egotwin_bench.cc bench/ik_bench.cc bench/retarget_bench.cc bench/replay_bench.cc
@@ -59,3 +76,6 @@ target_include_directories(egotwin-bench PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${oro
 target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
   ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)
 set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(EGOTWIN_WITH_EGL)
+  target_sources(egotwin-bench PRIVATE bench/render_bench.cc)
+endif()

@@ -3,6 +3,7 @@ add_library(egotwin_twin
   collision_audit.cc
   convex_decomposition.cc
   hand_poses.cc
+  hand_skeleton.cc
   human_hand.cc
   kinematics.cc
   mesh.cc
@@ -11,6 +12,7 @@ add_library(egotwin_twin
   robot_description.cc
   robot_model.cc
   self_collision.cc
+  task_scene.cc
   urdf_loader.cc
   yaml_file.cc
 )

@@ -40,5 +40,6 @@ nlohmann::json benchIk();
 nlohmann::json benchRetarget();
 nlohmann::json benchReplay();
 nlohmann::json benchAudit();
+nlohmann::json benchRender();  // an error object where EGL is unavailable or not built
 
 }  // namespace egotwin::bench

@@ -89,7 +89,11 @@ int main(int argc, char** argv) {
       {"ik", egotwin::bench::benchIk},
       {"retarget", egotwin::bench::benchRetarget},
       {"replay", egotwin::bench::benchReplay},
-      {"audit", egotwin::bench::benchAudit}};
+      {"audit", egotwin::bench::benchAudit},
+#if EGOTWIN_HAVE_EGL
+      {"render", egotwin::bench::benchRender},
+#endif
+  };
   CLI::App app{"egotwin-bench: the project's benchmarks"};
   std::string name;
   bool as_json = false;

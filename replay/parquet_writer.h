@@ -1,0 +1,132 @@
+// A Parquet file writer of our own (Debian 12 packages no Arrow or Parquet
+// library): PLAIN values, uncompressed data pages v1, a Thrift compact footer
+// (docs/parquet.md says which part of the format and why).
+//
+// Ports: in  a ParquetSchema (named, typed columns) and rows appended in
+//            schema order;
+//        out one .parquet file, written under a temporary name and renamed
+//            into place by close().
+// Called by the dataset writers (a LeRobot v2.1 episode is one such file);
+// the tests read its files back with an independent reader.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace egotwin::replay {
+
+// The column types we write, each REQUIRED (no nulls):
+//   kInt64, kInt32    INT64 / INT32, no logical type
+//   kFloat32, kFloat64 FLOAT / DOUBLE
+//   kBool             BOOLEAN
+//   kString           BYTE_ARRAY, logical type STRING (UTF-8, checked)
+//   kFloat32List      the standard three-level LIST of FLOAT:
+//                     `required group <name> (LIST) { repeated group list {
+//                     required float element; } }`, the layout pyarrow
+//                     writes for list<float32> and fixed_size_list<float32>
+//                     (whose element is optional: ours is never null).
+enum class ParquetType { kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List };
+const char* toString(ParquetType type);  // "int64", "int32", "float32", ..., "list<float32>"
+
+struct ParquetColumn {
+  std::string name;
+  ParquetType type = ParquetType::kInt64;
+  // kFloat32List: values in every row, checked on append; 0 for any number
+  // (empty lists included). Parquet itself has no fixed-size list: the length
+  // reaches readers through huggingfaceFeatures() below.
+  int list_length = 0;
+};
+
+class ParquetSchema {
+ public:
+  // Names must be non-empty and unique (std::invalid_argument otherwise).
+  ParquetSchema& addColumn(const std::string& name, ParquetType type);
+  ParquetSchema& addFloat32List(const std::string& name, int length = 0);
+
+  const std::vector<ParquetColumn>& columns() const { return columns_; }
+  std::size_t size() const { return columns_.size(); }
+  // Throws std::out_of_range naming the columns there are.
+  std::size_t indexOf(const std::string& name) const;
+
+ private:
+  std::vector<ParquetColumn> columns_;
+};
+
+// One cell; its alternative must be the column's type exactly (an int32_t
+// is not taken for an int64 column). kFloat32List takes std::vector<float>.
+using ParquetValue =
+    std::variant<std::int64_t, std::int32_t, float, double, bool, std::string, std::vector<float>>;
+
+struct ParquetWriteOptions {
+  // Rows per row group; 0 puts every row in one group.
+  std::size_t row_group_rows = 0;
+  // A data page ends at the first row boundary past this many value bytes.
+  std::size_t page_bytes = std::size_t{1} << 20;
+  // File key-value metadata, in this order (keys unique).
+  std::vector<std::pair<std::string, std::string>> metadata;
+  std::string created_by = "egotwin version 0.1.0";
+};
+
+// Writes one file. Rows are kept in memory until their row group is full,
+// then written out; close() writes the last group and the footer and renames
+// the file into place. A writer destroyed before close() removes its
+// temporary file and leaves nothing at `path`.
+class ParquetWriter {
+ public:
+  // Opens `path`.part-<pid> (creating the parent folders). Throws
+  // std::runtime_error naming the path when it cannot, std::invalid_argument
+  // for an empty schema or repeated metadata keys.
+  ParquetWriter(std::string path, ParquetSchema schema, ParquetWriteOptions options = {});
+  ~ParquetWriter();
+  ParquetWriter(const ParquetWriter&) = delete;
+  ParquetWriter& operator=(const ParquetWriter&) = delete;
+
+  // One value per column, in schema order. Throws std::invalid_argument
+  // naming the column (wrong count, wrong type, a fixed-length list of
+  // another length, a string that is not UTF-8) and then appends nothing.
+  void appendRow(const std::vector<ParquetValue>& row);
+
+  std::size_t rows() const { return rows_; }
+  const std::string& path() const { return path_; }
+  const ParquetSchema& schema() const { return schema_; }
+
+  // Writes what is left and the footer, then renames the file into place.
+  // Throws std::runtime_error naming the path; appending after close() is a
+  // std::logic_error.
+  void close();
+
+ private:
+  struct ColumnBuffer;
+  struct RowGroupRecord;
+
+  void flushRowGroup();
+  void writeBytes(const std::string& bytes);
+  void fail(const std::string& what);
+
+  std::string path_;
+  std::string temp_path_;
+  ParquetSchema schema_;
+  ParquetWriteOptions options_;
+  std::ofstream out_;
+  std::uint64_t offset_ = 0;  // bytes written so far
+  std::vector<std::unique_ptr<ColumnBuffer>> buffers_;
+  std::vector<RowGroupRecord> row_groups_;
+  std::size_t rows_ = 0;
+  std::size_t group_rows_ = 0;  // rows in the row group being filled
+  bool closed_ = false;
+};
+
+// The "huggingface" metadata value that HF `datasets` (and so LeRobot)
+// turns back into Features: {"info": {"features": {name: ...}}} in schema
+// order, Value(dtype) for scalars, Sequence(Value("float32"), length) for
+// lists (length -1 when variable). Without it `datasets` infers the features
+// from the Parquet types and every list comes back variable-length.
+std::string huggingfaceFeatures(const ParquetSchema& schema);
+
+}  // namespace egotwin::replay

@@ -1,0 +1,147 @@
+// egotwin-bench render: frames per second of render::Renderer on whatever
+// EGL gives (Mesa llvmpipe on a machine without a GPU), RGB + depth +
+// segmentation read back each frame, the arm moving between frames.
+//
+// Top level: r1pro_tesollo on the embedded models: `ego_640x480` (the ego
+// camera's HD720 intrinsics halved, cy at 240), `ego_1280x720`,
+// `right_wrist` (the 160-degree fisheye, 640x480), and `ours`: ego at
+// 640x480 plus both wrist views per frame (fps, triangles per frame).
+// `vendor_r1pro.`: the vendor R1 Pro (r1pro_placeholder_base.urdf, about
+// 363k triangles) from zed_link (an optical frame), ego at 640x480 and
+// 1280x720, full meshes and meshoptimizer levels of detail (lod_<ratio>).
+// `vendor_tesollo.`: the vendor preset r1pro_tesollo (R1 Pro + DG-5F meshes),
+// ego plus both wrists per frame, full and at lod 0.1. Reference point:
+// MuJoCo 2.2.2 renders the vendor R1 Pro at 16 fps at 640x480 with llvmpipe
+// on a 2-vCPU machine (issue 6).
+#include <iostream>
+#include <random>
+
+#include "render/renderer.h"
+#include "tests/bench/bench_support.h"
+#include "tests/support/test_support.h"
+
+namespace egotwin::bench {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kFrames = 20;
+
+twin::CameraDesc scaled(twin::CameraDesc c, int width, int height, double scale) {
+  c.fx *= scale;
+  c.fy *= scale;
+  c.width = width;
+  c.height = height;
+  c.cx = width / 2.0;
+  c.cy = height / 2.0;
+  return c;
+}
+
+struct View {
+  twin::CameraDesc camera;
+  int frame = -1;  // model frame of the camera; -1: use link
+  int link = -1;
+};
+
+// Renders the views each frame for kFrames frames (after one warm-up frame,
+// which uploads the meshes) while the right arm sweeps.
+json measure(const render::EglContext& context, const twin::RobotModel& model, const std::vector<View>& views,
+             const render::RendererOptions& options) {
+  render::Renderer renderer(context, options);
+  twin::KinematicsData data(model);
+  Eigen::VectorXd q = model.neutralConfiguration();
+  forwardKinematics(model, q, data);
+  render::Scene scene = render::robotScene(model, data);
+  std::vector<int> arm;
+  if (model.groups.count("right_arm")) arm = model.groups.at("right_arm");
+  std::size_t triangles = 0;
+  auto frame = [&](int k) {
+    for (int c : arm) q[c] = 0.3 * std::sin(0.2 * k + c);
+    forwardKinematics(model, q, data);
+    render::updateRobotPoses(scene, data);
+    triangles = 0;
+    for (const View& v : views) {
+      const Eigen::Isometry3d X_WC = v.frame >= 0 ? data.X_WF[v.frame] : data.X_WL[v.link];
+      renderer.render(scene, v.camera, X_WC);
+      triangles += renderer.stats().triangles;
+    }
+  };
+  const auto upload_start = Clock::now();
+  frame(0);
+  const double first_ms = elapsedUs(upload_start) / 1000;
+  const auto start = Clock::now();
+  for (int k = 1; k <= kFrames; ++k) frame(k);
+  const double seconds = elapsedUs(start) / 1e6;
+  return {{"fps", kFrames / seconds},
+          {"ms_per_frame", 1000 * seconds / kFrames},
+          {"triangles", triangles},
+          {"triangles_uploaded", renderer.stats().triangles_uploaded},
+          {"first_frame_ms", first_ms}};
+}
+
+View modelCamera(const twin::RobotModel& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.cameras.size(); ++i)
+    if (m.cameras[i].name == name) return {m.cameras[i], m.camera_frame[i], -1};
+  throw std::runtime_error("render bench: no camera " + name);
+}
+
+}  // namespace
+
+json benchRender() {
+  std::string why;
+  if (!render::eglAvailable(&why)) {
+    std::cerr << "egotwin-bench render: EGL unavailable: " << why << "\n";
+    return {{"error", "EGL unavailable: " + why}};
+  }
+  render::EglContext context;
+  json out;
+  out["gl_renderer"] = context.renderer();
+  out["egl_platform"] = context.platform();
+  const auto model = test::preset("r1pro_tesollo");
+  View ego = modelCamera(*model, "ego"), left = modelCamera(*model, "left_wrist"),
+       right = modelCamera(*model, "right_wrist");
+  View ego_vga = ego;
+  ego_vga.camera = scaled(ego.camera, 640, 480, 0.5);
+  const render::RendererOptions full;
+  out["ego_640x480"] = measure(context, *model, {ego_vga}, full);
+  out["ego_1280x720"] = measure(context, *model, {ego}, full);
+  out["right_wrist"] = measure(context, *model, {right}, full);
+  out["ours"] = measure(context, *model, {ego_vga, left, right}, full);
+
+  if (test::vendorModels().empty()) {
+    std::cerr << "egotwin-bench render: vendor models not found (EGOTWIN_VENDOR_MODELS): no vendor figures\n";
+    return out;
+  }
+  const auto vendor = test::vendorUrdf("galaxea_r1pro/r1pro_placeholder_base.urdf");
+  std::size_t triangles = 0;
+  for (const auto& visuals : vendor->link_visuals)
+    for (const auto& g : visuals)
+      if (g.mesh) triangles += g.mesh->triangleCount();
+  out["vendor_r1pro"]["model_triangles"] = triangles;
+  View zed{ego_vga.camera, -1, vendor->linkIndex("zed_link")};
+  View zed_hd{ego.camera, -1, vendor->linkIndex("zed_link")};
+  for (double ratio : {1.0, 0.25, 0.1}) {
+    render::RendererOptions options;
+    options.lod_ratio = ratio;
+    options.lod_max_error = 0.02;
+    const std::string key = ratio == 1 ? "full" : "lod_" + std::to_string(ratio).substr(0, 4);
+    out["vendor_r1pro"][key]["ego_640x480"] = measure(context, *vendor, {zed}, options);
+    out["vendor_r1pro"][key]["ego_1280x720"] = measure(context, *vendor, {zed_hd}, options);
+  }
+  out["vendor_r1pro"]["mujoco_2_2_2_fps_reference"] = 16;
+  const auto tesollo = test::preset("r1pro_tesollo", twin::ModelSource::kVendor);
+  View vego = modelCamera(*tesollo, "ego"), vleft = modelCamera(*tesollo, "left_wrist"),
+       vright = modelCamera(*tesollo, "right_wrist");
+  vego.camera = scaled(vego.camera, 640, 480, 0.5);
+  for (double ratio : {1.0, 0.1}) {
+    render::RendererOptions options;
+    options.lod_ratio = ratio;
+    options.lod_max_error = 0.02;
+    const std::string key = ratio == 1 ? "full" : "lod_0.10";
+    out["vendor_tesollo"][key] = measure(context, *tesollo, {vego, vleft, vright}, options);
+    out["vendor_tesollo"][key]["right_wrist"] = measure(context, *tesollo, {vright}, options);
+  }
+  return out;
+}
+
+}  // namespace egotwin::bench

@@ -89,6 +89,7 @@ void Replay::run(const Timeline& timeline, const std::function<void(const Replay
     wo.solver_iterations = options_.solver_iterations;
     wo.solver_residual = options_.solver_residual;
     wo.limit_rows = options_.limit_rows;
+    wo.motor_rows = options_.motor_rows;
     im.world = std::make_unique<twin::World>(model_, wo);
     im.world->reset(q_posture_);
   }

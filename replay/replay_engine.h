@@ -42,6 +42,7 @@ struct ReplayOptions {
   int solver_iterations = 100;
   double solver_residual = 1e-8;
   bool limit_rows = true;  // twin::WorldOptions::limit_rows
+  bool motor_rows = false;  // twin::WorldOptions::motor_rows: PD as Bullet motor rows (slower)
 };
 
 // Per side, what one frame did.

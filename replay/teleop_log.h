@@ -9,7 +9,10 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -79,6 +82,37 @@ struct TeleopLog {
   std::vector<KeypointSample>& keypointsOf(twin::HandSide s) { return keypoints[index(s)]; }
   const std::vector<KeypointSample>& keypointsOf(twin::HandSide s) const { return keypoints[index(s)]; }
 };
+
+// The log cut to its first `seconds` (from its earliest sample): later
+// samples are dropped and subtasks end there, for previews and short clips.
+inline void keepFirstSeconds(TeleopLog& log, double seconds) {
+  double start = std::numeric_limits<double>::infinity();
+  auto first = [&](const auto& samples) {
+    if (!samples.empty()) start = std::min(start, samples.front().t);
+  };
+  for (int s = 0; s < 2; ++s) {
+    first(log.glove[s]);
+    first(log.controller[s]);
+    first(log.keypoints[s]);
+  }
+  first(log.headset);
+  if (!std::isfinite(start)) return;
+  const double end = start + seconds;
+  auto cut = [end](auto& samples) {
+    samples.erase(std::remove_if(samples.begin(), samples.end(), [end](const auto& x) { return x.t > end; }),
+                  samples.end());
+  };
+  for (int s = 0; s < 2; ++s) {
+    cut(log.glove[s]);
+    cut(log.controller[s]);
+    cut(log.keypoints[s]);
+  }
+  cut(log.headset);
+  log.subtasks.erase(std::remove_if(log.subtasks.begin(), log.subtasks.end(),
+                                    [end](const Subtask& x) { return x.start >= end; }),
+                     log.subtasks.end());
+  for (auto& x : log.subtasks) x.end = std::min(x.end, end);
+}
 
 // A log file that cannot be read as given: names the file and line.
 class LogError : public std::runtime_error {

@@ -8,6 +8,7 @@
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -38,6 +39,17 @@ constexpr double kMinInertia = 1e-9;   // kg m^2
 // the collision audit checks self-contact on its own geometry.
 constexpr int kRobotGroup = 2;
 constexpr int kRobotMask = ~kRobotGroup;
+
+// Bullet's contact breaking threshold (a global of Bullet's, the same for
+// every World): pairs closer than this get (speculative) contact points and
+// broadphase bounds grow by it. Bullet's 2 cm made nearly every pair of one
+// hand's links overlap; 5 mm still covers 5 m/s of closing speed per step
+// at 1 kHz, over ten times a finger's.
+constexpr double kContactThreshold = 0.005;  // m
+
+// The mimic gears' error reduction: the share of a follower's offset from
+// multiplier * leader + offset taken out per step.
+constexpr double kGearErp = 0.2;
 
 using bullet::bt;
 using bullet::eig;
@@ -71,6 +83,10 @@ struct Body {
   Eigen::Isometry3d X_LB = Eigen::Isometry3d::Identity();
   double mass = kMinMass;
   Eigen::Vector3d inertia = Eigen::Vector3d::Constant(kMinInertia);
+  // The same inertia about the centre of mass in link axes, for the inverse dynamics.
+  Eigen::Matrix3d inertiaInLink() const {
+    return X_LB.linear() * inertia.asDiagonal() * X_LB.linear().transpose();
+  }
 };
 
 Body bodyOf(const Inertial& in) {
@@ -97,16 +113,37 @@ struct World::Impl {
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btMultiBody* body = nullptr;
   std::vector<Body> bodies;                // per link
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;     // per coordinate, null for followers
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;     // per coordinate, null for followers or without motor rows
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;  // limits and gears
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::map<const TriangleMesh*, btConvexHullShape*> hulls;
   std::vector<int> q_link;                 // coordinate -> Bullet link index
-  KinematicsData kinematics;               // scratch for gravity compensation
-  Eigen::VectorXd q, tau;
+  KinematicsData kinematics;               // scratch for gravity compensation and inverse dynamics
+  Eigen::VectorXd q, qd, qdd, tau, tau_gravity, zero;
+  Eigen::VectorXd q_target, qd_target;     // the PD's targets, rad or m and per s, (nq)
+  Eigen::VectorXd effort, speed;           // per coordinate: N m or N, rad/s or m/s
+  // Inverse dynamics scratch, per link, in the root frame: angular velocity
+  // and acceleration, the centre of mass's acceleration, and the force and
+  // moment about the root origin that the link's joint carries.
+  std::vector<Eigen::Vector3d> w, dw, a, force, moment;
+  std::vector<Eigen::Matrix3d> inertia_L;  // per link, about the centre of mass, link axes
+  std::vector<std::vector<int>> followers;  // per coordinate: its mimic followers
+  // Torque caps in driveJoints(): the capped actuators, their caps, M d_s.
+  Eigen::VectorXd tau0, direction;
+  std::vector<int> capped, column_of;  // column_of: per coordinate, its M d_s in inertia_columns, or -1
+  std::vector<double> cap;              // N m or N, signed
+  std::vector<Eigen::VectorXd> inertia_columns;
 
-  explicit Impl(const RobotModel& m) : kinematics(m), q(m.nq), tau(m.nq) {}
+  explicit Impl(const RobotModel& m)
+      : kinematics(m), q(m.nq), qd(m.nq), qdd(m.nq), tau(m.nq), tau_gravity(m.nq), zero(Eigen::VectorXd::Zero(m.nq)),
+        q_target(Eigen::VectorXd::Zero(m.nq)), qd_target(Eigen::VectorXd::Zero(m.nq)), effort(m.nq), speed(m.nq),
+        followers(m.nq), tau0(m.nq), direction(m.nq), column_of(m.nq, -1) {
+    for (int c = 0; c < m.nq; ++c)
+      if (m.isMimic(c)) followers[m.q_mimic_leader[c]].push_back(c);
+    const std::size_t n = m.link_name.size();
+    for (auto* v : {&w, &dw, &a, &force, &moment}) v->assign(n, Eigen::Vector3d::Zero());
+  }
 
   ~Impl() {
     for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
@@ -181,6 +218,59 @@ struct World::Impl {
     }
   }
 
+  // Recursive Newton-Euler on our own kinematics and Bullet's bodies: the
+  // joint torques (out) that give accelerations qdd at (q, qd) on the fixed
+  // base, with the base accelerating at -g (so gravity is included).
+  void inverseDynamics(const RobotModel& m, const Eigen::VectorXd& qdd_in, const Eigen::Vector3d& g,
+                       bool with_velocity, Eigen::VectorXd& out) {
+    const int n = static_cast<int>(m.link_name.size());
+    const auto& X = kinematics.X_WL;
+    w[0].setZero();
+    dw[0].setZero();
+    a[0] = -g;
+    for (int l = 1; l < n; ++l) {
+      const int p = m.link_parent[l], j = m.link_joint[l], c = m.joint_q[j];
+      const Eigen::Vector3d c_p = X[p] * bodies[p].X_LB.translation();
+      const Eigen::Vector3d c_l = X[l] * bodies[l].X_LB.translation();
+      const double v = c >= 0 && with_velocity ? qd[c] : 0, acc = c >= 0 ? qdd_in[c] : 0;
+      const Eigen::Vector3d z = X[l].linear() * m.joint_axis[j];
+      if (c >= 0 && m.joint_type[j] == JointType::kPrismatic) {
+        const Eigen::Vector3d r = c_l - c_p;
+        w[l] = w[p];
+        dw[l] = dw[p];
+        a[l] = a[p] + dw[p].cross(r) + w[p].cross(w[p].cross(r)) + 2 * w[p].cross(z * v) + z * acc;
+        continue;
+      }
+      // The joint origin is fixed on the parent; the child turns about it.
+      const Eigen::Vector3d o = X[l].translation(), r_po = o - c_p, r_ol = c_l - o;
+      const Eigen::Vector3d a_o = a[p] + dw[p].cross(r_po) + w[p].cross(w[p].cross(r_po));
+      w[l] = w[p] + z * v;
+      dw[l] = dw[p] + z * acc + w[p].cross(z * v);
+      a[l] = a_o + dw[l].cross(r_ol) + w[l].cross(w[l].cross(r_ol));
+    }
+    for (int l = 0; l < n; ++l) {
+      force[l].setZero();
+      moment[l].setZero();
+    }
+    for (int l = n - 1; l > 0; --l) {
+      const Eigen::Matrix3d R = X[l].linear();
+      const Eigen::Vector3d c_l = X[l] * bodies[l].X_LB.translation();
+      const Eigen::Matrix3d I = R * inertia_L[l] * R.transpose();
+      const Eigen::Vector3d f = bodies[l].mass * a[l];
+      force[l] += f;
+      moment[l] += c_l.cross(f) + I * dw[l] + w[l].cross(I * w[l]);
+      const int p = m.link_parent[l], j = m.link_joint[l], c = m.joint_q[j];
+      if (c >= 0) {
+        const Eigen::Vector3d z = X[l].linear() * m.joint_axis[j];
+        out[c] = m.joint_type[j] == JointType::kPrismatic
+                     ? z.dot(force[l])
+                     : z.dot(moment[l] - X[l].translation().cross(force[l]));
+      }
+      force[p] += force[l];
+      moment[p] += moment[l];
+    }
+  }
+
   void updateTransforms() {
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_m;
@@ -191,6 +281,7 @@ struct World::Impl {
 
 World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
     : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>(*model_)) {
+  gContactBreakingThreshold = kContactThreshold;
   const RobotModel& m = *model_;
   if (options_.physics_hz <= 0 || options_.control_hz <= 0 || options_.control_hz > options_.physics_hz)
     throw std::invalid_argument("World: need 0 < control_hz <= physics_hz");
@@ -264,12 +355,15 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
   }
 
   const double h = 1.0 / options_.physics_hz;
+  for (const Body& b : w.bodies) w.inertia_L.push_back(b.inertiaInLink());
   w.q_link.resize(m.nq);
   w.motors.resize(m.nq);
   for (int c = 0; c < m.nq; ++c) {
     const int j = m.q_joint[c];
     const int b = m.joint_child[j] - 1;
     w.q_link[c] = b;
+    w.effort[c] = m.joint_effort[j] > 0 ? m.joint_effort[j] : options_.default_effort;
+    w.speed[c] = m.joint_velocity[j] > 0 ? m.joint_velocity[j] : options_.default_velocity;
     if (options_.limit_rows && m.joint_type[j] != JointType::kContinuous) {
       w.constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
           w.body, b, m.q_lower[c], m.q_upper[c]));
@@ -284,18 +378,17 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
           btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
       gear->setGearRatio(-m.q_mimic_multiplier[c]);
       gear->setRelativePositionTarget(m.q_mimic_offset[c]);
-      gear->setErp(0.2);
+      gear->setErp(kGearErp);
       gear->setMaxAppliedImpulse(1e3);
       w.world.addMultiBodyConstraint(gear.get());
       w.constraints.push_back(std::move(gear));
       continue;
     }
-    const double effort = m.joint_effort[j] > 0 ? m.joint_effort[j] : options_.default_effort;
-    w.motors[c] = std::make_unique<btMultiBodyJointMotor>(w.body, b, 0, 0.0, effort * h);
+    if (!options_.motor_rows) continue;
+    w.motors[c] = std::make_unique<btMultiBodyJointMotor>(w.body, b, 0, 0.0, w.effort[c] * h);
     // The motor never asks for more than the joint's rated speed: a far
     // target is approached at that speed, not in one step.
-    const double speed = m.joint_velocity[j] > 0 ? m.joint_velocity[j] : options_.default_velocity;
-    w.motors[c]->setRhsClamp(speed);
+    w.motors[c]->setRhsClamp(w.speed[c]);
     w.world.addMultiBodyConstraint(w.motors[c].get());
   }
   reset(m.neutralConfiguration());
@@ -328,20 +421,135 @@ void World::setTargets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& q
   if (!q_target.allFinite() || !qd_target.allFinite())
     throw std::invalid_argument("World::setTargets: non-finite target");
   for (int c = 0; c < m.nq; ++c) {
+    impl_->q_target[c] = std::clamp(q_target[c], m.q_lower[c], m.q_upper[c]);
+    impl_->qd_target[c] = qd_target[c];
     auto* motor = impl_->motors[c].get();
     if (!motor) continue;
-    const double target = std::clamp(q_target[c], m.q_lower[c], m.q_upper[c]);
-    motor->setPositionTarget(target, options_.position_gain);
+    motor->setPositionTarget(impl_->q_target[c], options_.position_gain);
     motor->setVelocityTarget(qd_target[c], options_.velocity_gain);
   }
 }
 
 void World::step() {
   const double h = 1.0 / options_.physics_hz;
-  if (options_.gravity && options_.gravity_compensation) compensateGravity();
+  if (!options_.motor_rows) driveJoints();
+  else if (options_.gravity && options_.gravity_compensation) compensateGravity();
   impl_->world.stepSimulation(h, 0, h);
   impl_->enforceLimits(*model_);
   time_ += h;
+}
+
+// The motor rows' PD without the rows: each independent joint asks for the
+// velocity a motor row would (position_gain * (q* - q) / h + ..., capped at
+// its rated speed), and the torques that reach it in this step come from
+// the inverse dynamics at the current (q, qd), gravity included. A mimic
+// follower asks for its gear's velocity and its torque is its leader's to
+// deliver (through the linkage). Each actuator's torque is capped at its
+// effort, the others still reaching their velocities; gravity's share is
+// outside the cap when gravity_compensation is on, as with the motor rows.
+// What the rows solved together with the contacts (a finger pressed on
+// another pushes back on its motor within the step), this drive answers
+// one step later: the torques see the contact's effect on qd next step.
+void World::driveJoints() {
+  const RobotModel& m = *model_;
+  Impl& w = *impl_;
+  const double h = 1.0 / options_.physics_hz;
+  for (int c = 0; c < m.nq; ++c) {
+    w.q[c] = w.body->getJointPos(w.q_link[c]);
+    w.qd[c] = w.body->getJointVel(w.q_link[c]);
+  }
+  Eigen::VectorXd& v = w.tau;  // the target velocities, until the torques overwrite them
+  for (int c = 0; c < m.nq; ++c) {
+    if (m.isMimic(c)) continue;
+    v[c] = std::clamp(options_.position_gain * (w.q_target[c] - w.q[c]) / h +
+                          options_.velocity_gain * (w.qd_target[c] - w.qd[c]) + w.qd[c],
+                      -w.speed[c], w.speed[c]);
+  }
+  for (int c = 0; c < m.nq; ++c) {
+    if (!m.isMimic(c)) continue;
+    const int l = m.q_mimic_leader[c];
+    const double gear = m.q_mimic_multiplier[c] * w.q[l] + m.q_mimic_offset[c];
+    v[c] = m.q_mimic_multiplier[c] * v[l] + kGearErp * (gear - w.q[c]) / h;
+  }
+  for (int c = 0; c < m.nq; ++c) w.qdd[c] = (v[c] - w.qd[c]) / h;
+  forwardKinematics(m, w.q, w.kinematics);
+  const Eigen::Vector3d g(0, 0, options_.gravity ? -9.81 : 0);
+  w.inverseDynamics(m, w.qdd, g, true, w.tau);
+  if (options_.gravity && options_.gravity_compensation) {
+    w.inverseDynamics(m, w.zero, g, false, w.tau_gravity);
+  } else {
+    w.tau_gravity.setZero();
+  }
+  // Each actuator's load: its joint's torque plus, for a mimic leader, its
+  // followers' through the linkage (virtual work: multiplier * torque),
+  // gravity's share left out when it is compensated.
+  const auto load = [&](const Eigen::VectorXd& tau, int c) {
+    double sum = tau[c] - w.tau_gravity[c];
+    for (int f : w.followers[c]) sum += m.q_mimic_multiplier[f] * (tau[f] - w.tau_gravity[f]);
+    return sum;
+  };
+  // An actuator past its effort is held at it and the rest still get their
+  // accelerations: the bounded problem the motor rows solve. With S the
+  // capped actuators and d_s the coordinate motion of actuator s (its joint
+  // and its followers), tau = tau0 + M D_S x, where (D_S' M D_S) x takes each
+  // capped load to its cap; M d_s is one more inverse-dynamics pass. An
+  // active set: the worst actuator over its effort joins S; one whose cap
+  // would now speed it past its own target (x_s the cap's way) leaves.
+  w.tau0 = w.tau;
+  w.capped.clear();
+  w.cap.clear();
+  std::fill(w.column_of.begin(), w.column_of.end(), -1);
+  w.inertia_columns.clear();
+  std::vector<int>& S = w.capped;
+  Eigen::VectorXd x;
+  for (int round = 0; round < 4 * m.nq; ++round) {
+    int worst = -1, leave = -1;
+    double worst_ratio = 1 + 1e-9;
+    for (int c = 0; c < m.nq; ++c) {
+      if (m.isMimic(c) || std::find(S.begin(), S.end(), c) != S.end()) continue;
+      const double ratio = std::abs(load(w.tau, c)) / w.effort[c];
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        worst = c;
+      }
+    }
+    if (worst < 0)
+      for (std::size_t r = 0; r < S.size() && leave < 0; ++r)
+        if (x[r] * w.cap[r] > 0) leave = static_cast<int>(r);
+    if (worst < 0 && leave < 0) break;
+    if (worst >= 0) {
+      S.push_back(worst);
+      w.cap.push_back(std::copysign(w.effort[worst], load(w.tau, worst)));
+      if (w.column_of[worst] < 0) {
+        w.direction.setZero();
+        w.direction[worst] = 1;
+        for (int f : w.followers[worst]) w.direction[f] = m.q_mimic_multiplier[f];
+        w.column_of[worst] = static_cast<int>(w.inertia_columns.size());
+        w.inertia_columns.emplace_back(m.nq);
+        w.inverseDynamics(m, w.direction, Eigen::Vector3d::Zero(), false, w.inertia_columns.back());
+      }
+    } else {
+      S.erase(S.begin() + leave);
+      w.cap.erase(w.cap.begin() + leave);
+    }
+    const int k = static_cast<int>(S.size());
+    Eigen::MatrixXd A(k, k);
+    Eigen::VectorXd b(k);
+    for (int r = 0; r < k; ++r) {
+      b[r] = w.cap[r] - load(w.tau0, S[r]);
+      // load() is affine in tau: its linear part applied to M d_s.
+      for (int col = 0; col < k; ++col) {
+        const Eigen::VectorXd& Md = w.inertia_columns[w.column_of[S[col]]];
+        double sum = Md[S[r]];
+        for (int f : w.followers[S[r]]) sum += m.q_mimic_multiplier[f] * Md[f];
+        A(r, col) = sum;
+      }
+    }
+    x = A.ldlt().solve(b);
+    w.tau = w.tau0;
+    for (int col = 0; col < k; ++col) w.tau += x[col] * w.inertia_columns[w.column_of[S[col]]];
+  }
+  for (int c = 0; c < m.nq; ++c) w.body->addJointTorque(w.q_link[c], w.tau[c]);
 }
 
 void World::compensateGravity() {

@@ -21,16 +21,23 @@ struct WorldOptions {
   double physics_hz = 1000;  // Bullet step rate
   double control_hz = 100;   // target update rate of control()
   bool gravity = true;       // -9.81 m/s^2 along the root link's z
-  // Joint torques that cancel gravity at the current q, added each step, as
-  // the robot's own controllers do; the PD then only answers for motion.
+  // Joint torques that cancel gravity at the current q, as the robot's own
+  // controllers do, outside the effort cap; the PD then only answers for
+  // motion. (With motor rows, added each step; with the computed-torque
+  // drive, gravity's share of its torques is left out of the cap.)
   bool gravity_compensation = true;
-  // PD in Bullet's velocity-level motor form (as pybullet's POSITION_CONTROL):
-  // each step a joint is driven toward velocity
-  //   position_gain * (q* - q) / h + velocity_gain * (qd* - qd) + (1 - velocity_gain) * qd,
+  // PD at velocity level (as pybullet's POSITION_CONTROL): each step a
+  // joint is driven toward velocity
+  //   position_gain * (q* - q) / h + velocity_gain * (qd* - qd) + qd,
   // h = 1/physics_hz, bounded by the joint's velocity limit, with at most
-  // effort * h of impulse per step. Dimensionless.
+  // effort (N m or N) of torque. Dimensionless gains.
   double position_gain = 0.05;
   double velocity_gain = 1.0;
+  // How that PD acts. false (default): joint torques from the model's
+  // inverse dynamics that reach the target velocity in one step (a
+  // computed-torque servo, no solver rows). true: a Bullet motor row per
+  // joint, solved with the contacts and limits (docs/physics.md compares them).
+  bool motor_rows = false;
   double default_effort = 20;    // N m or N, where the URDF gives none
   double default_velocity = 5;   // rad/s or m/s, where the URDF gives none
   // The constraint solver's sweeps per step: at most solver_iterations,
@@ -45,8 +52,9 @@ struct WorldOptions {
   bool hand_self_contact = false;
   // Bullet limit rows on every revolute and prismatic joint. The hard stop
   // after each step keeps every coordinate inside its limits either way;
-  // the rows add the limit's reaction inside the step, at the cost of two
-  // solver rows per joint (each O(links) on one multibody).
+  // the rows add the limit's reaction inside the step. Bullet makes a
+  // joint's rows only while it is on or past a stop (where the hard stop
+  // puts it), two rows each, each O(links) on one multibody.
   bool limit_rows = true;
 };
 
@@ -80,6 +88,7 @@ class World {
  private:
   struct Impl;
   void compensateGravity();
+  void driveJoints();
   std::shared_ptr<const RobotModel> model_;
   WorldOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -1,8 +1,10 @@
 // egotwin-bench replay: the replay's realtime factor (log seconds per wall
 // second) on one core, physics at 1 kHz, over the bundled hand-exercise
 // and tomato-sorting logs (the first 4 s of each), for the default solver
-// settings and the faster ones the replay offers.
+// settings, the other ones the replay offers and the motor-row PD it
+// replaced, each with its tracking error (achieved - target q per group).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "replay/log_io.h"
@@ -22,29 +24,26 @@ nlohmann::json benchReplay() {
   std::array<std::shared_ptr<const retarget::HandMap>, 2> maps = {
       std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
       std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
+  // The default, the solver's other settings, and the formulation before
+  // computed-torque PD (a motor row per joint).
   struct Variant {
     const char* name;
     int iterations;
-    bool limit_rows, self_contact;
-  } variants[] = {{"default", 100, true, true},
-                  {"iterations_30_no_limit_rows", 30, false, true},
-                  {"iterations_30_no_limit_rows_no_self_contact", 30, false, false}};
+    bool limit_rows, self_contact, motor_rows;
+  } variants[] = {{"default", 100, true, true, false},
+                  {"iterations_30", 30, true, true, false},
+                  {"iterations_10", 10, true, true, false},
+                  {"no_limit_rows", 100, false, true, false},
+                  {"no_self_contact", 100, true, false, false},
+                  {"motor_rows", 100, true, true, true},
+                  {"motor_rows_iterations_30_no_limit_rows", 30, false, true, true}};
+  // Tracking error (achieved - target) per group, rms and max over frames.
+  const std::vector<std::string> groups = {"left_arm", "right_arm", "left_hand", "right_hand"};
   for (const char* log_name : {"synthetic_hand_exercise.jsonl", "synthetic_tomato_sorting.jsonl"}) {
     replay::TeleopLog log = replay::readLog(assets + "/logs/" + log_name);
     replay::TimelineOptions to;
-    const replay::Timeline full(log, to);
     // The first 4 s: enough frames for a steady figure, short enough for CI-sized runs.
-    const double end = full.startTime() + 4.0;
-    const auto cut = [end](auto& samples) {
-      samples.erase(std::remove_if(samples.begin(), samples.end(), [end](const auto& x) { return x.t > end; }),
-                    samples.end());
-    };
-    for (int s = 0; s < 2; ++s) {
-      cut(log.glove[s]);
-      cut(log.controller[s]);
-      cut(log.keypoints[s]);
-    }
-    cut(log.headset);
+    replay::keepFirstSeconds(log, 4.0);
     const replay::Timeline timeline(log, to);
     const std::string key = std::filesystem::path(log_name).stem().string();
     for (const Variant& v : variants) {
@@ -52,13 +51,33 @@ nlohmann::json benchReplay() {
       o.solver_iterations = v.iterations;
       o.limit_rows = v.limit_rows;
       o.hand_self_contact = v.self_contact;
+      o.motor_rows = v.motor_rows;
       replay::Replay r(model, maps, calibration, o);
       std::size_t frames = 0;
+      std::vector<double> sq(groups.size(), 0), max(groups.size(), 0);
+      std::vector<Eigen::VectorXd> achieved, targets;
       const auto start = Clock::now();
-      r.run(timeline, [&](const replay::ReplayFrame&) { ++frames; });
+      r.run(timeline, [&](const replay::ReplayFrame& f) {
+        ++frames;
+        achieved.push_back(f.q_achieved);
+        targets.push_back(f.q_target);
+      });
       const double wall = elapsedUs(start) * 1e-6;
       const double logged = frames / timeline.rate();
-      out[key][v.name] = {{"realtime_factor", logged / wall}, {"log_s", logged}, {"wall_s", wall}};
+      nlohmann::json tracking;
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        const auto& coords = model->groups.at(groups[g]);
+        for (std::size_t i = 0; i < achieved.size(); ++i)
+          for (int c : coords) {
+            const double e = std::abs(achieved[i][c] - targets[i][c]);
+            sq[g] += e * e;
+            max[g] = std::max(max[g], e);
+          }
+        const double n = std::max<double>(1, double(coords.size() * achieved.size()));
+        tracking[groups[g]] = {{"rms_rad", std::sqrt(sq[g] / n)}, {"max_rad", max[g]}};
+      }
+      out[key][v.name] = {
+          {"realtime_factor", logged / wall}, {"log_s", logged}, {"wall_s", wall}, {"tracking_error", tracking}};
     }
   }
   out["realtime_factor"] = out["synthetic_tomato_sorting"]["default"]["realtime_factor"];

@@ -156,7 +156,109 @@ TEST(BulletWorld, MimicJointsFollowTheirLeaders) {
     const auto t = track(test::preset("r1pro_inspire"), seed);
     EXPECT_LT(t.mimic_settled, 1e-3) << "seed " << seed;
     EXPECT_LT(t.mimic_sine, 1e-2) << "seed " << seed;
+    RecordProperty("seed_" + std::to_string(seed) + "_mimic_settled_rad", std::to_string(t.mimic_settled));
+    RecordProperty("seed_" + std::to_string(seed) + "_mimic_sine_rad", std::to_string(t.mimic_sine));
   }
+}
+
+// The computed-torque drive reaches, in one step, the velocity the PD asks
+// for: our inverse dynamics (Newton-Euler on our kinematics) against
+// Bullet's articulated-body forward dynamics, two independent
+// implementations, on a moving robot (Coriolis and gyroscopic terms), with
+// gravity, away from limits, contacts and torque caps.
+TEST(BulletWorld, ComputedTorqueReachesTheAskedVelocityInOneStep) {
+  for (const char* preset : {"r1pro_tesollo", "r1pro_inspire"}) {
+    const auto m = test::preset(preset);
+    WorldOptions options;
+    options.limit_rows = false;
+    World world(m, options);
+    std::mt19937 rng(3);
+    const Eigen::VectorXd q0 = test::randomConfiguration(*m, rng, 0.3);
+    world.reset(q0);
+    const double h = 1.0 / options.physics_hz;
+    double worst = 0, fastest = 0;
+    std::string worst_joint;
+    for (int i = 0; i < 200; ++i) {
+      const RobotState before = world.state();
+      // Every joint speeding up smoothly to 0.3 rad/s: well inside the torque caps.
+      Eigen::VectorXd target = q0, velocity(m->nq);
+      const double t = (i + 1) * h, omega = 6;
+      for (int c = 0; c < m->nq; ++c) {
+        const double sign = c % 2 ? 1 : -1;
+        target[c] += sign * 0.3 / omega * (1 - std::cos(omega * t));
+        velocity[c] = sign * 0.3 * std::sin(omega * t);
+      }
+      world.setTargets(target, velocity);
+      world.step();
+      const RobotState after = world.state();
+      for (int c = 0; c < m->nq; ++c) {
+        fastest = std::max(fastest, std::abs(after.qd[c]));
+        if (m->isMimic(c)) continue;
+        const double asked = options.position_gain * (target[c] - before.q[c]) / h + velocity[c];
+        if (std::abs(after.qd[c] - asked) > worst) {
+          worst = std::abs(after.qd[c] - asked);
+          worst_joint = m->joint_name[m->q_joint[c]];
+        }
+      }
+    }
+    EXPECT_GT(fastest, 0.2) << preset;
+    EXPECT_LT(worst, 1e-6) << preset << " " << worst_joint;
+  }
+}
+
+// Where torques hit their caps (the torso asked to turn the whole upper
+// body in one step), the computed-torque drive solves the same bounded
+// problem as Bullet's motor rows: the capped joints at their effort, the
+// rest at their asked velocities. The rows, given sweeps enough to
+// converge, are the reference.
+TEST(BulletWorld, CappedTorquesMatchTheMotorRows) {
+  const auto m = test::preset("r1pro_tesollo");
+  std::mt19937 rng(3);
+  const Eigen::VectorXd q0 = test::randomConfiguration(*m, rng, 0.3);
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd target = q0;
+    for (int c = 0; c < m->nq; ++c) target[c] += 2e-3 * (((c + trial) % 3) - 1);
+    RobotState after[2];
+    for (bool rows : {false, true}) {
+      WorldOptions o;
+      o.limit_rows = false;
+      o.motor_rows = rows;
+      o.solver_iterations = 2000;
+      o.solver_residual = 1e-24;
+      World world(m, o);
+      world.reset(q0);
+      world.setTargets(target);
+      world.step();
+      after[rows] = world.state();
+    }
+    // Some joint is capped: it falls short of the asked 0.1 rad/s.
+    const Eigen::VectorXd asked = 0.05 * (target - q0) / 1e-3;
+    EXPECT_GT((after[1].qd - asked).cwiseAbs().maxCoeff(), 0.01) << "trial " << trial;
+    EXPECT_LT((after[0].qd - after[1].qd).cwiseAbs().maxCoeff(), 1e-4) << "trial " << trial;
+  }
+}
+
+// Hand self-contact holds: the index and middle fingers of a DG-5F spread
+// into each other stop short of their targets, where without self-contact
+// they reach them.
+TEST(BulletWorld, HandSelfContactStopsCrossingFingers) {
+  const auto m = test::preset("r1pro_tesollo");
+  const int index = m->qIndex("rj_dg_2_1"), middle = m->qIndex("rj_dg_3_1");
+  Eigen::VectorXd target = m->neutralConfiguration();
+  target[index] = m->q_lower[index];
+  target[middle] = m->q_upper[middle];
+  double error[2] = {0, 0};
+  for (int contact : {0, 1}) {
+    WorldOptions o;
+    o.hand_self_contact = contact;
+    World world(m, o);
+    world.setTargets(target);
+    for (int i = 0; i < 1000; ++i) world.step();
+    const Eigen::VectorXd q = world.state().q;
+    error[contact] = std::max(std::abs(q[index] - target[index]), std::abs(q[middle] - target[middle]));
+  }
+  EXPECT_LT(error[0], 5e-3);
+  EXPECT_GT(error[1], 0.05);
 }
 
 TEST(BulletWorld, ControlRunsOneControlPeriod) {

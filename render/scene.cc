@@ -196,4 +196,10 @@ std::size_t itemTriangles(const SceneItem& item) {
   }
 }
 
+void setCameraHousingVisible(Scene& scene, const twin::RobotModel& model, int camera, bool visible) {
+  const int link = model.frame_link.at(model.camera_frame.at(camera));
+  for (auto& item : scene.items)
+    if (item.link == link) item.visible = visible;
+}
+
 }  // namespace egotwin::render

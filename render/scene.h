@@ -86,6 +86,12 @@ twin::Rgba partColor(const SceneItem& item, std::size_t part);
 Eigen::Isometry3d cameraPose(const twin::RobotModel& model, const twin::KinematicsData& data,
                              int camera);
 
+// A camera sits inside the link it is fixed to (the ZED Mini in the head's
+// shell, a wrist camera on the flange): that link's items are hidden from
+// its own views by setting them invisible before rendering it, and shown
+// again after. `camera` indexes model.cameras.
+void setCameraHousingVisible(Scene& scene, const twin::RobotModel& model, int camera, bool visible);
+
 // Shared unit meshes for the primitives, scaled by the model matrix:
 // box [-0.5, 0.5]^3, sphere of radius 1, cylinder of radius 1 and length 1
 // along z (centred). Capsules are drawn as a cylinder and two spheres.

@@ -19,7 +19,7 @@ target_link_libraries(egotwin_replay
   PUBLIC egotwin_twin egotwin_retarget egotwin_render nlohmann_json::nlohmann_json)
 # Rendering a replay needs the GL renderer (render/CMakeLists.txt).
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin_replay PRIVATE render_job.cc)
+  target_sources(egotwin_replay PRIVATE render_job.cc dataset_export.cc)
 endif()
 # HDF5's C library reads EgoDex episodes (replay/importers.cc); its headers stay
 # private. Through pkg-config: FindHDF5's C component try-compiles a .c file,

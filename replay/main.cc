@@ -19,6 +19,7 @@
 #include "replay/replay_report.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
+#include "replay/dataset_export.h"
 #include "replay/render_job.h"
 #endif
 #include "twin/task_scene.h"
@@ -266,6 +267,7 @@ struct RenderArgs {
   bool no_video = false;
   bool no_images = false;
   double lod = 1.0;
+  double duration = 0;  // s, 0: the whole log
 };
 
 // The scene file a --scene value names, or "" for none.
@@ -290,7 +292,8 @@ std::string resolveScene(const std::string& scene, const egotwin::replay::Teleop
 int runRender(const RenderArgs& a) {
 #if EGOTWIN_HAVE_EGL
   namespace rp = egotwin::replay;
-  const PreparedReplay p = prepareReplay(a.replay);
+  PreparedReplay p = prepareReplay(a.replay);
+  if (a.duration > 0) rp::keepFirstSeconds(p.log, a.duration);
   const std::string scene_file = resolveScene(a.scene, p.log);
   std::optional<egotwin::twin::TaskScene> scene;
   if (!scene_file.empty()) scene = egotwin::twin::loadTaskScene(scene_file);
@@ -322,6 +325,67 @@ int runRender(const RenderArgs& a) {
   return 0;
 #else
   throw std::runtime_error("this egotwin was built without EGL (EGOTWIN_WITH_EGL=OFF): rendering is unavailable");
+#endif
+}
+
+struct ExportArgs {
+  std::vector<std::string> logs;
+  ReplayArgs replay;  // its log and out unused: logs and out below
+  std::string format = "lerobot";
+  std::string out;
+  double fps = 30;
+  std::string cameras;  // comma-separated; empty: all
+  std::string embodiment = "robot";
+  std::string scene = "auto";
+  std::string overlay = "skeleton";
+  double lod = 1.0;
+  double duration = 0;  // s per log, 0: whole logs
+};
+
+// Replays each log and writes its episodes into one dataset, resuming a
+// dataset an earlier run of the same export left unfinished.
+int runExport(const ExportArgs& a) {
+#if EGOTWIN_HAVE_EGL
+  namespace rp = egotwin::replay;
+  std::string why;
+  if (!egotwin::render::eglAvailable(&why)) throw std::runtime_error("exporting needs EGL and OpenGL 3.3: " + why);
+  const egotwin::render::EglContext context;
+  rp::DatasetExportOptions options;
+  options.format = rp::parseDatasetFormat(a.format);
+  options.fps = a.fps;
+  options.embodiment = rp::parseEmbodimentChoice(a.embodiment);
+  options.frame.skeleton = a.overlay == "skeleton";
+  options.frame.renderer.lod_ratio = a.lod;
+  std::stringstream list(a.cameras);
+  for (std::string c; std::getline(list, c, ',');)
+    if (!c.empty()) options.frame.cameras.push_back(c);
+  std::optional<rp::DatasetExport> dataset;
+  for (std::size_t i = 0; i < a.logs.size(); ++i) {
+    ReplayArgs r = a.replay;
+    r.log.log = a.logs[i];
+    PreparedReplay p = prepareReplay(r);
+    if (a.duration > 0) rp::keepFirstSeconds(p.log, a.duration);
+    if (!dataset) dataset.emplace(a.out, p.model, context, options);
+    if (dataset->logDone(i)) {
+      std::cout << "  " << a.logs[i] << ": whole already, kept\n";
+      continue;
+    }
+    const std::string scene_file = resolveScene(a.scene, p.log);
+    std::optional<egotwin::twin::TaskScene> scene;
+    if (!scene_file.empty()) scene = egotwin::twin::loadTaskScene(scene_file);
+    rp::Replay replay(p.model, p.maps, p.calibration, p.options);
+    const rp::Timeline timeline(p.log, a.replay.rate);
+    const rp::ExportSource source{fs::path(a.logs[i]).filename().string(), &replay, &timeline, scene ? &*scene : nullptr};
+    Progress progress("export " + source.name, dataset->framesOf(source));
+    const int n = dataset->addLog(i, source, [&](std::size_t done, std::size_t) { progress.update(done); });
+    std::cout << "  " << a.logs[i] << ": " << n << " episode(s) of " << dataset->framesOf(source) << " frames\n";
+  }
+  const auto summary = dataset->summary();
+  std::cout << "exported " << summary["episodes"] << " episodes (" << summary["frames"] << " frames at " << a.fps
+            << " fps, " << a.format << ") into " << a.out << "\n";
+  return 0;
+#else
+  throw std::runtime_error("this egotwin was built without EGL (EGOTWIN_WITH_EGL=OFF): exporting is unavailable");
 #endif
 }
 
@@ -427,6 +491,28 @@ int runDemo(const DemoArgs& a) {
   audit.mappings = "manus_dg5f_egopi,manus_dg5f_tesollo";
   audit.out = (fs::path(a.out) / "audit").string();
   runAudit(audit);
+#if EGOTWIN_HAVE_EGL
+  std::string why;
+  if (egotwin::render::eglAvailable(&why)) {
+    RenderArgs render;
+    render.replay.log.log = egotwin::replay::findAssetsDir() + "/logs/synthetic_tomato_sorting.jsonl";
+    render.replay.robot = replay.robot;
+    render.replay.out = (fs::path(a.out) / "render").string();
+    render.duration = 3;
+    render.human = true;
+    runRender(render);
+    ExportArgs dataset;
+    dataset.logs = {render.replay.log.log};
+    dataset.replay.robot = replay.robot;
+    dataset.out = (fs::path(a.out) / "dataset").string();
+    dataset.embodiment = "both";
+    dataset.duration = 2;
+    dataset.fps = 10;
+    runExport(dataset);
+  } else {
+    std::cout << "demo: no rendering here (" << why << ")\n";
+  }
+#endif
   std::cout << "demo outputs are under " << a.out << "/\n";
   return 0;
 }
@@ -491,7 +577,7 @@ int main(int argc, char** argv) {
   });
 
   DemoArgs demo;
-  auto* demo_cmd = app.add_subcommand("demo", "load both presets and simulate them, replay and audit a bundled log, write under --out");
+  auto* demo_cmd = app.add_subcommand("demo", "load both presets and simulate them, replay, audit, render and export bundled logs, write under --out");
   demo_cmd->add_option("--out", demo.out, "output folder")->capture_default_str();
   demo_cmd->add_option("--model-path", demo.model_path, "folder searched for package:// files (repeatable)");
   addModelSourceOption(demo_cmd, demo.model_source);
@@ -570,6 +656,8 @@ int main(int argc, char** argv) {
                          "draw meshes simplified to this fraction of their triangles (1: full meshes)")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  render_cmd->add_option("--duration", render.duration, "render only the log's first S seconds")
+      ->check(CLI::PositiveNumber);
   render_cmd->add_flag("--no-video", render.no_video, "no MP4s");
   render_cmd->add_flag("--no-images", render.no_images, "no per-frame PNGs");
   render_cmd->add_option("--rate", render.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
@@ -577,6 +665,44 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render.replay.out, "output folder")->required();
   addModelSourceOption(render_cmd, render.replay.robot.model_source);
   render_cmd->callback([&] { command = [&] { return runRender(render); }; });
+
+  ExportArgs export_args;
+  auto* export_cmd = app.add_subcommand(
+      "export", "replay logs and write a training dataset: LeRobot v2.1 or ALOHA-style HDF5, the robot twin and/or "
+                "the human view per log (docs/datasets.md)");
+  export_cmd->add_option("logs", export_args.logs, "the logs, one or more episodes each, in dataset order")->required();
+  export_cmd->add_option("--robot", export_args.replay.robot.robot,
+                         "robot preset or config (default: the first log's robot, else r1pro_tesollo)");
+  export_cmd->add_option("--format", export_args.format, "lerobot or aloha")
+      ->check(CLI::IsMember({"lerobot", "aloha"}))
+      ->capture_default_str();
+  export_cmd->add_option("--out", export_args.out, "the dataset folder (resumed when it holds this export)")->required();
+  export_cmd->add_option("--fps", export_args.fps, "dataset frame rate (Hz), at most the replay clock's")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  export_cmd->add_option("--cameras", export_args.cameras,
+                         "cameras, comma-separated (default: all the robot config names: ego, left_wrist, right_wrist)");
+  export_cmd->add_option("--embodiment", export_args.embodiment,
+                         "robot (the twin), human (the human hand model, black wrist views) or both, paired")
+      ->check(CLI::IsMember({"robot", "human", "both"}))
+      ->capture_default_str();
+  export_cmd->add_option("--mapping", export_args.replay.mapping, "hand map preset or file (default: the robot's)");
+  export_cmd->add_option("--calibration", export_args.replay.calibration,
+                         "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
+  export_cmd->add_option("--scene", export_args.scene, "task scene: a name, a file, auto (the log's task) or none")
+      ->capture_default_str();
+  export_cmd->add_option("--overlay", export_args.overlay, "skeleton (the finger skeletons) or none")
+      ->check(CLI::IsMember({"skeleton", "none"}))
+      ->capture_default_str();
+  export_cmd->add_option("--lod", export_args.lod, "draw meshes simplified to this fraction of their triangles")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  export_cmd->add_option("--duration", export_args.duration, "export only each log's first S seconds")
+      ->check(CLI::PositiveNumber);
+  export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
+  export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
+  addModelSourceOption(export_cmd, export_args.replay.robot.model_source);
+  export_cmd->callback([&] { command = [&] { return runExport(export_args); }; });
 
   AuditArgs audit;
   auto* audit_cmd = app.add_subcommand(

@@ -72,15 +72,6 @@ struct FrameRenderer::Impl {
         target(*model),
         human_model(twin::standardHumanHand(o.human_hand_length)) {}
 
-  // A camera sits inside the link it is fixed to (the ZED Mini in the
-  // head's shell, a wrist camera on the flange): that link's visuals are
-  // left out of its own views.
-  void showHousing(std::size_t c, bool visible) {
-    const int link = model->frame_link[model->camera_frame[camera_index[c]]];
-    for (std::size_t i = 0; i < robot_items; ++i)
-      if (scene.items[i].link == link) scene.items[i].visible = visible;
-  }
-
   // The human hand's keypoints in the world for this frame, if it has any.
   std::optional<twin::HandKeypoints> humanKeypoints(const TimelineFrame& in, int s) const {
     const HandSide side = kSides[s];
@@ -189,9 +180,9 @@ void FrameRenderer::render(const ReplayFrame& frame, const TimelineFrame& input,
   out.human.clear();
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     const Eigen::Isometry3d X_WC = render::cameraPose(m, I.achieved, I.camera_index[c]);
-    I.showHousing(c, false);
+    render::setCameraHousingVisible(I.scene, m, I.camera_index[c], false);
     out.robot[c] = I.renderer.render(I.scene, *cameras_[c], X_WC, options_.passes);
-    I.showHousing(c, true);
+    render::setCameraHousingVisible(I.scene, m, I.camera_index[c], true);
     if (options_.skeleton && !out.robot[c].color.data.empty()) {
       cv::Mat rgb = rgbView(out.robot[c].color);
       render::drawStrokes(rgb, render::skeletonStrokes(*cameras_[c], X_WC, robot_hands, options_.overlay),

@@ -66,7 +66,13 @@ endforeach()
 set_source_files_properties(replay/parquet_writer_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin_tests PRIVATE render/renderer_test.cc)
+  target_sources(egotwin_tests PRIVATE render/renderer_test.cc render/golden_test.cc replay/cli_render_test.cc)
+endif()
+# The dataset export renders its videos; its Parquet files are read back with hyparquet.
+if(EGOTWIN_WITH_EGL)
+  target_sources(egotwin_tests PRIVATE replay/dataset_export_test.cc)
+  set_source_files_properties(replay/dataset_export_test.cc PROPERTIES
+    COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
 endif()
 gtest_discover_tests(egotwin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -77,5 +83,5 @@ target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LI
   ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)
 set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin-bench PRIVATE bench/render_bench.cc)
+  target_sources(egotwin-bench PRIVATE bench/render_bench.cc bench/export_bench.cc)
 endif()

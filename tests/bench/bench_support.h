@@ -41,5 +41,6 @@ nlohmann::json benchRetarget();
 nlohmann::json benchReplay();
 nlohmann::json benchAudit();
 nlohmann::json benchRender();  // an error object where EGL is unavailable or not built
+nlohmann::json benchExport();  // the same
 
 }  // namespace egotwin::bench

@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
       {"audit", egotwin::bench::benchAudit},
 #if EGOTWIN_HAVE_EGL
       {"render", egotwin::bench::benchRender},
+      {"export", egotwin::bench::benchExport},
 #endif
   };
   CLI::App app{"egotwin-bench: the project's benchmarks"};

@@ -41,6 +41,7 @@ struct View {
   twin::CameraDesc camera;
   int frame = -1;  // model frame of the camera; -1: use link
   int link = -1;
+  int model_camera = -1;  // index into model.cameras: its housing is hidden from it
 };
 
 // Renders the views each frame for kFrames frames (after one warm-up frame,
@@ -62,7 +63,9 @@ json measure(const render::EglContext& context, const twin::RobotModel& model, c
     triangles = 0;
     for (const View& v : views) {
       const Eigen::Isometry3d X_WC = v.frame >= 0 ? data.X_WF[v.frame] : data.X_WL[v.link];
+      if (v.model_camera >= 0) render::setCameraHousingVisible(scene, model, v.model_camera, false);
       renderer.render(scene, v.camera, X_WC);
+      if (v.model_camera >= 0) render::setCameraHousingVisible(scene, model, v.model_camera, true);
       triangles += renderer.stats().triangles;
     }
   };
@@ -81,7 +84,7 @@ json measure(const render::EglContext& context, const twin::RobotModel& model, c
 
 View modelCamera(const twin::RobotModel& m, const std::string& name) {
   for (std::size_t i = 0; i < m.cameras.size(); ++i)
-    if (m.cameras[i].name == name) return {m.cameras[i], m.camera_frame[i], -1};
+    if (m.cameras[i].name == name) return {m.cameras[i], m.camera_frame[i], -1, static_cast<int>(i)};
   throw std::runtime_error("render bench: no camera " + name);
 }
 

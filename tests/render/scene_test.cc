@@ -111,6 +111,27 @@ TEST(RenderScene, AppendedItemsAndChecks) {
             unitMesh(Shape::kCylinder)->triangleCount() + 2 * unitMesh(Shape::kSphere)->triangleCount());
 }
 
+TEST(RenderScene, ACamerasHousingIsHiddenFromItsOwnView) {
+  const auto model = test::preset("r1pro_tesollo");
+  twin::KinematicsData data(*model);
+  twin::forwardKinematics(*model, model->neutralConfiguration(), data);
+  Scene scene = robotScene(*model, data);
+  for (std::size_t c = 0; c < model->cameras.size(); ++c) {
+    const int link = model->frame_link[model->camera_frame[c]];
+    setCameraHousingVisible(scene, *model, static_cast<int>(c), false);
+    int hidden = 0;
+    for (const auto& item : scene.items) {
+      EXPECT_EQ(item.visible, item.link != link) << model->cameras[c].name << ": " << item.name;
+      hidden += !item.visible;
+    }
+    EXPECT_GT(hidden, 0) << model->cameras[c].name << " sits on a link with visuals";
+    setCameraHousingVisible(scene, *model, static_cast<int>(c), true);
+    for (const auto& item : scene.items) EXPECT_TRUE(item.visible);
+  }
+  // The ego camera on zed_link: the head's shell.
+  EXPECT_EQ(model->link_name[model->frame_link[model->camera_frame[0]]], "zed_link");
+}
+
 TEST(RenderScene, UnitMeshesHaveTheirSizes) {
   auto [lo, hi] = unitMesh(Shape::kBox)->bounds();
   EXPECT_TRUE(lo.isApprox(Eigen::Vector3f::Constant(-0.5f)));

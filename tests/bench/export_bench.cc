@@ -1,0 +1,90 @@
+// egotwin-bench export: the dataset export end to end (replay under PD at
+// 100 Hz, rendering, H.264 encoding, Parquet and meta), on whatever EGL
+// gives (Mesa llvmpipe on a machine without a GPU).
+//
+// `lerobot`: r1pro_tesollo on the embedded models, a synthetic
+// tomato-sorting log of kSeconds (seed 1) at 30 fps, every camera (ego 1280x720 and
+// both 640x480 wrist fisheyes), robot episode only: frames_per_s (dataset
+// frames per wall second) and mb_per_minute (bytes on disk per minute of
+// episode). `lerobot_both`: the same with the paired human episode (two
+// episodes per log; frames_per_s counts both). `aloha`: the HDF5 layout,
+// whose images are raw uint8, for its mb_per_minute.
+#include <filesystem>
+#include <iostream>
+
+#include "render/egl_context.h"
+#include "replay/assets.h"
+#include "replay/dataset_export.h"
+#include "replay/synthetic_operator.h"
+#include "retarget/hand_map.h"
+#include "tests/bench/bench_support.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
+
+namespace egotwin::bench {
+namespace {
+
+using nlohmann::json;
+namespace rp = egotwin::replay;
+
+constexpr double kSeconds = 4;
+
+json measure(const render::EglContext& context, rp::DatasetFormat format, rp::EmbodimentChoice embodiment,
+             double seconds) {
+  const auto model = test::preset("r1pro_tesollo");
+  const std::string assets = rp::findAssetsDir();
+  const auto config = retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", assets + "/maps"));
+  const std::array<std::shared_ptr<const retarget::HandMap>, 2> maps = {
+      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
+      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
+  rp::SynthOptions synth;
+  synth.scenario = rp::SynthScenario::kTomatoSorting;
+  synth.duration_s = seconds;
+  const rp::Timeline timeline(rp::synthesizeLog(synth), 100);
+  const auto scene = twin::loadTaskScene(assets + "/scenes/tomato_sorting.yaml");
+  rp::Replay replay(model, maps, retarget::loadWristCalibration(assets + "/calibration/quest_r1pro.yaml"));
+  test::TempDir dir;
+  rp::DatasetExportOptions options;
+  options.format = format;
+  options.fps = 30;
+  options.embodiment = embodiment;
+  rp::DatasetExport dataset((dir.path() / "ds").string(), model, context, options);
+  const rp::ExportSource source{"tomato_sorting", &replay, &timeline, &scene};
+  const auto start = Clock::now();
+  const int episodes = dataset.addLog(0, source);
+  const double wall = elapsedUs(start) / 1e6;
+  const json summary = dataset.summary();
+  const double frames = summary["frames"].get<double>();
+  const double minutes = frames / episodes / options.fps / 60;
+  return {{"episodes", episodes},
+          {"frames", frames},
+          {"seconds", wall},
+          {"frames_per_s", frames / wall},
+          {"bytes", summary["bytes"]},
+          {"mb_per_minute", summary["bytes"].get<double>() / 1e6 / minutes / episodes},
+          {"cameras", summary["cameras"]},
+          {"codec", summary["codec"]}};
+}
+
+}  // namespace
+
+json benchExport() {
+  std::string why;
+  if (!render::eglAvailable(&why)) {
+    std::cerr << "egotwin-bench export: EGL unavailable: " << why << "\n";
+    return {{"error", "EGL unavailable: " + why}};
+  }
+  render::EglContext context;
+  json out;
+  out["gl_renderer"] = context.renderer();
+  out["log_seconds"] = kSeconds;
+  out["fps"] = 30;
+  out["lerobot"] = measure(context, rp::DatasetFormat::kLeRobot, rp::EmbodimentChoice::kRobot, kSeconds);
+  out["lerobot_both"] = measure(context, rp::DatasetFormat::kLeRobot, rp::EmbodimentChoice::kBoth, kSeconds);
+  out["aloha"] = measure(context, rp::DatasetFormat::kAloha, rp::EmbodimentChoice::kRobot, 1.0);
+  out["frames_per_s"] = out["lerobot"]["frames_per_s"];
+  out["mb_per_minute"] = out["lerobot"]["mb_per_minute"];
+  return out;
+}
+
+}  // namespace egotwin::bench

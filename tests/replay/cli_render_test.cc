@@ -1,0 +1,106 @@
+// egotwin render, run as a user runs it: the files it writes, read back by
+// OpenCV and ffprobe. Skipped where EGL is unavailable.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "render/egl_context.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
+
+namespace egotwin {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string egotwin(const std::string& args) { return "'" + test::egotwinBinary() + "' " + args; }
+
+TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
+  std::string why;
+  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  test::TempDir dir;
+  std::string out;
+  const fs::path o = dir.path() / "render";
+  ASSERT_EQ(test::run(egotwin("render " + test::assetsDir() +
+                              "/logs/synthetic_tomato_sorting.jsonl --duration 0.5 --every 10 --human --out " +
+                              o.string()),
+                      out),
+            0)
+      << out;
+  // About 0.5 s of log on the 100 Hz replay clock: frames 0, 10, 20, ...
+  std::ifstream in(o / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  const int n = summary["frames"];
+  ASSERT_GE(n, 4);
+  ASSERT_LE(n, 6);
+  std::vector<int> frames;
+  for (int k = 0; k < n; ++k) frames.push_back(10 * k);
+  EXPECT_EQ(summary["scene"], "tomato_sorting") << "the log's scenario names its scene";
+  EXPECT_DOUBLE_EQ(summary["fps"].get<double>(), 10.0);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(o)) names.insert(e.path().filename().string());
+  for (const auto& c : summary["cameras"]) {
+    const std::string cam = c["name"];
+    const int w = c["width"], h = c["height"];
+    for (int f : frames) {
+      char n[16];
+      std::snprintf(n, sizeof n, "%06d", f);
+      const cv::Mat rgb = cv::imread((o / (cam + "_" + n + ".png")).string(), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(rgb.type(), CV_8UC3) << cam << " " << f;
+      EXPECT_EQ(rgb.cols, w);
+      EXPECT_EQ(rgb.rows, h);
+      const cv::Mat depth = cv::imread((o / (cam + "_depth_" + n + ".png")).string(), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(depth.type(), CV_16UC1) << cam << " " << f;
+      // The table and the hands are within 2 m of every camera: some pixels 0.1-2 m.
+      double lo, hi;
+      cv::minMaxLoc(depth, &lo, &hi);
+      EXPECT_GT(hi, 100) << cam;
+      EXPECT_LT(hi, 5000) << cam;
+      EXPECT_EQ(cv::imread((o / (cam + "_seg_" + n + ".png")).string(), cv::IMREAD_UNCHANGED).type(), CV_16UC1);
+      EXPECT_TRUE(names.count("human_" + cam + "_" + n + ".png")) << cam << " " << f;
+    }
+    // The camera file reads back with OpenCV's FileStorage.
+    cv::FileStorage fsr((o / (cam + ".yaml")).string(), cv::FileStorage::READ);
+    ASSERT_TRUE(fsr.isOpened()) << cam;
+    cv::Mat K;
+    fsr["camera_matrix"] >> K;
+    ASSERT_EQ(K.rows, 3) << cam;
+    // ffprobe: frame count, rate and size of each video.
+    for (const std::string video : {cam + ".mp4", "human_" + cam + ".mp4"}) {
+      ASSERT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                          "stream=width,height,nb_read_frames,r_frame_rate -of csv=p=0 '" +
+                              (o / video).string() + "'",
+                          out),
+                0)
+          << out;
+      std::stringstream expected;
+      expected << w << "," << h << ",10/1," << frames.size();
+      EXPECT_EQ(out.substr(0, out.find('\n')), expected.str()) << video;
+    }
+  }
+  // Nothing half-written is left.
+  for (const auto& n : names) EXPECT_EQ(n.find(".partial"), std::string::npos) << n;
+}
+
+TEST(CliRender, UnknownCamerasAndScenesAreNamed) {
+  std::string why;
+  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  test::TempDir dir;
+  std::string out;
+  const std::string log = test::assetsDir() + "/logs/synthetic_hand_exercise.jsonl";
+  EXPECT_NE(test::run(egotwin("render " + log + " --duration 0.1 --cameras ego,chest --out " + dir.path().string()), out), 0);
+  EXPECT_NE(out.find("no camera 'chest'"), std::string::npos) << out;
+  EXPECT_NE(out.find("ego, left_wrist, right_wrist"), std::string::npos) << out;
+  EXPECT_NE(test::run(egotwin("render " + log + " --duration 0.1 --scene kitchen --out " + dir.path().string()), out), 0);
+  EXPECT_NE(out.find("no scene 'kitchen'"), std::string::npos) << out;
+  EXPECT_NE(out.find("boxing, packaging, tomato_sorting"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace egotwin

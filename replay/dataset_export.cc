@@ -116,17 +116,26 @@ struct FeatureStats {
     const float f = static_cast<float>(v);
     add(&f, 1);
   }
-  json toJson() const {
+  // Each statistic shaped as the feature: flat, or `rows` rows (a matrix feature).
+  json toJson(std::size_t rows = 0) const {
     json j;
     std::vector<double> mean(sum.size()), sd(sum.size());
     for (std::size_t i = 0; i < sum.size(); ++i) {
       mean[i] = sum[i] / double(count);
       sd[i] = std::sqrt(std::max(0.0, sumsq[i] / double(count) - mean[i] * mean[i]));
     }
-    j["min"] = min;
-    j["max"] = max;
-    j["mean"] = mean;
-    j["std"] = sd;
+    auto shaped = [rows](const std::vector<double>& v) {
+      if (rows == 0 || v.size() % rows != 0) return json(v);
+      json m = json::array();
+      const std::size_t cols = v.size() / rows;
+      for (std::size_t r = 0; r < rows; ++r)
+        m.push_back(std::vector<double>(v.begin() + r * cols, v.begin() + (r + 1) * cols));
+      return m;
+    };
+    j["min"] = shaped(min);
+    j["max"] = shaped(max);
+    j["mean"] = shaped(mean);
+    j["std"] = shaped(sd);
     j["count"] = {count};
     return j;
   }
@@ -488,15 +497,13 @@ struct DatasetExport::Impl {
            {{"video.height", h}, {"video.width", w}, {"video.codec", codec.name}, {"video.pix_fmt", "yuv420p"},
             {"video.is_depth_map", false}, {"video.fps", fpsJson()}, {"video.channels", 3}, {"has_audio", false}}}};
     }
-    std::vector<std::string> token_names;
-    for (const char* side : kSideNames)
-      for (int i = 0; i < kTokenWidth; ++i) token_names.push_back(std::string(side) + "." + std::to_string(i));
     features["observation.state"] = {{"dtype", "float32"}, {"shape", {state_dim}}, {"names", hand_names}};
     features["observation.arm_q"] = {{"dtype", "float32"}, {"shape", {arm_dim}}, {"names", arm_names}};
     features["action"] = {{"dtype", "float32"}, {"shape", {state_dim}}, {"names", hand_names}};
-    // Flat, row-major [2, 32] (left token, right token): our Parquet writer
-    // has one list level, and LeRobot reads a 2-D feature only from nested lists.
-    features["action.interleaved"] = {{"dtype", "float32"}, {"shape", {2 * kTokenWidth}}, {"names", token_names}};
+    // [2, 32]: the left token, then the right; nested lists in the Parquet
+    // file (an Array2D for HF datasets).
+    features["action.interleaved"] = {
+        {"dtype", "float32"}, {"shape", {2, kTokenWidth}}, {"names", {"token", "value"}}};
     features["observation.wrist_valid"] = {{"dtype", "float32"}, {"shape", {1}}, {"names", nullptr}};
     features["subtask"] = {{"dtype", "string"}, {"shape", {1}}, {"names", nullptr}};
     for (const char* k : {"timestamp"}) features[k] = {{"dtype", "float32"}, {"shape", {1}}, {"names", nullptr}};
@@ -506,7 +513,7 @@ struct DatasetExport::Impl {
     schema.addFloat32List("observation.state", state_dim)
         .addFloat32List("observation.arm_q", arm_dim)
         .addFloat32List("action", state_dim)
-        .addFloat32List("action.interleaved", 2 * kTokenWidth)
+        .addFloat32Matrix("action.interleaved", 2, kTokenWidth)
         .addColumn("observation.wrist_valid", ParquetType::kFloat32)
         .addColumn("subtask", ParquetType::kString)
         .addColumn("timestamp", ParquetType::kFloat32)
@@ -762,7 +769,7 @@ struct DatasetExport::Impl {
         for (auto& v : ep.videos) v->finish();
         json stats;
         for (std::size_t c = 0; c < cameras.size(); ++c) stats[key(cameras[c])] = ep.image_stats[c].toJson();
-        for (const auto& [name, s] : ep.stats) stats[name] = s.toJson();
+        for (const auto& [name, s] : ep.stats) stats[name] = s.toJson(name == "action.interleaved" ? 2 : 0);
         episode_lines.push_back(record.dump());
         stats_lines.push_back(json{{"episode_index", ep.index}, {"stats", stats}}.dump());
         episodes.push_back(record);

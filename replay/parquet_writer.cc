@@ -266,6 +266,14 @@ ParquetSchema& ParquetSchema::addColumn(const std::string& name, ParquetType typ
   return *this;
 }
 
+ParquetSchema& ParquetSchema::addFloat32Matrix(const std::string& name, int rows, int cols) {
+  if (rows <= 0 || cols <= 0)
+    throw std::invalid_argument("parquet matrix column '" + name + "': rows and columns must be positive");
+  addFloat32List(name, rows * cols);
+  columns_.back().matrix_rows = rows;
+  return *this;
+}
+
 ParquetSchema& ParquetSchema::addFloat32List(const std::string& name, int length) {
   if (length < 0)
     throw std::invalid_argument("parquet schema: list column '" + name + "' has length " +
@@ -350,9 +358,17 @@ struct ParquetWriter::ColumnBuffer {
           def.push_back(0);
           ++page_values;
         }
+        // A matrix's values: repetition 1 starts an inner list, 2 continues
+        // one; definition 2 (both lists present) for every value.
+        const std::size_t cols = column.matrix_rows > 0 ? v.size() / column.matrix_rows : 0;
         for (std::size_t i = 0; i < v.size(); ++i) {
-          rep.push_back(i == 0 ? 0 : 1);
-          def.push_back(1);
+          if (cols > 0) {
+            rep.push_back(i == 0 ? 0 : (i % cols == 0 ? 1 : 2));
+            def.push_back(2);
+          } else {
+            rep.push_back(i == 0 ? 0 : 1);
+            def.push_back(1);
+          }
           appendLittleEndian(values, floatBits(v[i]), 4);
           statistics.addFloat(v[i]);
         }
@@ -566,7 +582,8 @@ void ParquetWriter::close() {
   t.beginStruct();
   t.i32Field(1, 1);  // format version 1: data pages v1, as parquet-mr writes
   std::size_t schema_elements = 1;
-  for (const auto& c : schema_.columns()) schema_elements += c.type == ParquetType::kFloat32List ? 3 : 1;
+  for (const auto& c : schema_.columns())
+    schema_elements += c.type != ParquetType::kFloat32List ? 1 : c.matrix_rows > 0 ? 5 : 3;
   t.listField(2, CompactWriter::kStruct, schema_elements);
   t.beginStruct();  // the root
   t.binaryField(4, "schema");
@@ -589,6 +606,23 @@ void ParquetWriter::close() {
       t.binaryField(4, "list");
       t.i32Field(5, 1);
       t.endStruct();
+      if (c.matrix_rows > 0) {  // the inner LIST, the outer one's element
+        t.beginStruct();
+        t.i32Field(3, kRequired);
+        t.binaryField(4, "element");
+        t.i32Field(5, 1);
+        t.i32Field(6, kConvertedList);
+        t.structField(10);
+        t.structField(kLogicalList);
+        t.endStruct();
+        t.endStruct();
+        t.endStruct();
+        t.beginStruct();
+        t.i32Field(3, kRepeated);
+        t.binaryField(4, "list");
+        t.i32Field(5, 1);
+        t.endStruct();
+      }
       t.beginStruct();
       t.i32Field(1, kTypeFloat);
       t.i32Field(3, kRequired);
@@ -624,8 +658,13 @@ void ParquetWriter::close() {
       t.listField(2, CompactWriter::kI32, list ? 2 : 1);
       t.i32Element(kEncodingPlain);
       if (list) t.i32Element(kEncodingRle);
-      t.listField(3, CompactWriter::kBinary, list ? 3 : 1);
+      const bool matrix = list && column.matrix_rows > 0;
+      t.listField(3, CompactWriter::kBinary, matrix ? 5 : list ? 3 : 1);
       t.binaryElement(column.name);
+      if (matrix) {
+        t.binaryElement("list");
+        t.binaryElement("element");
+      }
       if (list) {
         t.binaryElement("list");
         t.binaryElement("element");
@@ -691,7 +730,10 @@ void ParquetWriter::close() {
 std::string huggingfaceFeatures(const ParquetSchema& schema) {
   nlohmann::ordered_json features = nlohmann::ordered_json::object();
   for (const auto& c : schema.columns()) {
-    if (c.type == ParquetType::kFloat32List) {
+    if (c.type == ParquetType::kFloat32List && c.matrix_rows > 0) {
+      features[c.name] = {
+          {"shape", {c.matrix_rows, c.list_length / c.matrix_rows}}, {"dtype", "float32"}, {"_type", "Array2D"}};
+    } else if (c.type == ParquetType::kFloat32List) {
       nlohmann::ordered_json value = {{"dtype", "float32"}, {"_type", "Value"}};
       features[c.name] = {
           {"feature", value}, {"length", c.list_length > 0 ? c.list_length : -1}, {"_type", "Sequence"}};

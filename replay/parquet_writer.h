@@ -31,6 +31,10 @@ namespace egotwin::replay {
 //                     required float element; } }`, the layout pyarrow
 //                     writes for list<float32> and fixed_size_list<float32>
 //                     (whose element is optional: ours is never null).
+//                     With matrix_rows > 0 the same LIST nested twice,
+//                     list<list<float32>>: a fixed [rows, cols] array, as
+//                     HF `datasets` stores an Array2D (its storage type is
+//                     nested lists) and LeRobot a feature of shape [rows, cols].
 enum class ParquetType { kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List };
 const char* toString(ParquetType type);  // "int64", "int32", "float32", ..., "list<float32>"
 
@@ -41,6 +45,9 @@ struct ParquetColumn {
   // (empty lists included). Parquet itself has no fixed-size list: the length
   // reaches readers through huggingfaceFeatures() below.
   int list_length = 0;
+  // kFloat32List: > 0 writes the values as matrix_rows lists of
+  // list_length / matrix_rows each (addFloat32Matrix); 0 a flat list.
+  int matrix_rows = 0;
 };
 
 class ParquetSchema {
@@ -48,6 +55,9 @@ class ParquetSchema {
   // Names must be non-empty and unique (std::invalid_argument otherwise).
   ParquetSchema& addColumn(const std::string& name, ParquetType type);
   ParquetSchema& addFloat32List(const std::string& name, int length = 0);
+  // A fixed [rows, cols] float32 array per row (both positive), appended as
+  // one row-major std::vector<float> of rows * cols values.
+  ParquetSchema& addFloat32Matrix(const std::string& name, int rows, int cols);
 
   const std::vector<ParquetColumn>& columns() const { return columns_; }
   std::size_t size() const { return columns_.size(); }
@@ -125,7 +135,8 @@ class ParquetWriter {
 // The "huggingface" metadata value that HF `datasets` (and so LeRobot)
 // turns back into Features: {"info": {"features": {name: ...}}} in schema
 // order, Value(dtype) for scalars, Sequence(Value("float32"), length) for
-// lists (length -1 when variable). Without it `datasets` infers the features
+// lists (length -1 when variable), Array2D(shape, "float32") for matrices.
+// Without it `datasets` infers the features
 // from the Parquet types and every list comes back variable-length.
 std::string huggingfaceFeatures(const ParquetSchema& schema);
 

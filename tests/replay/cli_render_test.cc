@@ -72,7 +72,7 @@ TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
     fsr["camera_matrix"] >> K;
     ASSERT_EQ(K.rows, 3) << cam;
     // ffprobe: frame count, rate and size of each video.
-    for (const std::string video : {cam + ".mp4", "human_" + cam + ".mp4"}) {
+    for (const std::string& video : {cam + ".mp4", "human_" + cam + ".mp4"}) {
       ASSERT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                           "stream=width,height,nb_read_frames,r_frame_rate -of csv=p=0 '" +
                               (o / video).string() + "'",

@@ -248,6 +248,7 @@ TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
   EXPECT_EQ(info["features"]["observation.state"]["shape"], json({58}));
   EXPECT_EQ(info["features"]["action"]["shape"], json({58}));
   EXPECT_EQ(info["features"]["observation.arm_q"]["shape"], json({14}));
+  EXPECT_EQ(info["features"]["action.interleaved"]["shape"], json({2, 32}));
   EXPECT_EQ(info["features"]["observation.images.ego"]["shape"], json({720, 1280, 3}));
   EXPECT_EQ(info["features"]["observation.images.right_wrist"]["shape"], json({480, 640, 3}));
   const json names = info["features"]["observation.state"]["names"];
@@ -290,7 +291,11 @@ TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
       std::vector<float> tokens(64, 0.0f);
       std::copy(action.begin(), action.begin() + 29, tokens.begin());
       std::copy(action.begin() + 29, action.end(), tokens.begin() + 32);
-      expectFloats(column(read, "action.interleaved")[k], tokens, "tokens" + at);
+      // Read back as nested lists: [2][32].
+      const json& pair = column(read, "action.interleaved")[k];
+      ASSERT_EQ(pair.size(), 2u) << at;
+      expectFloats(pair[0], std::vector<float>(tokens.begin(), tokens.begin() + 32), "left token" + at);
+      expectFloats(pair[1], std::vector<float>(tokens.begin() + 32, tokens.end()), "right token" + at);
       std::vector<float> arm;
       for (const auto& n : info["features"]["observation.arm_q"]["names"])
         arm.push_back(float((human ? f.q_target : f.q_achieved)[fx.model->qIndex(n)]));
@@ -333,6 +338,8 @@ TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
     EXPECT_NEAR(stats["action"]["mean"][i].get<double>(), mean, 1e-5) << "action " << i;
   }
   EXPECT_EQ(stats["observation.images.ego"]["mean"].size(), 3u);
+  EXPECT_EQ(stats["action.interleaved"]["mean"].size(), 2u);
+  EXPECT_EQ(stats["action.interleaved"]["mean"][1].size(), 32u);
   EXPECT_EQ(stats["index"]["max"][0].get<double>(), double(T - 1));
 }
 

@@ -678,6 +678,78 @@ TEST(ParquetWriter, EveryColumnTypeReadsBackWithArrowRs) {
       "node " + shellQuote(std::string(EGOTWIN_PARQUET_READER_DIR) + "/read_parquet_arrow.mjs"));
 }
 
+// A [2, 32] matrix per row (LeRobot's action.interleaved) as
+// list<list<float32>>: nested lists in both readers, the five schema
+// elements of a LIST inside a LIST, Array2D in the huggingface features;
+// the columns after it still read right.
+TEST(ParquetWriter, MatricesReadBackAsNestedListsWithBothReaders) {
+  EGOTWIN_REQUIRE_NODE_READERS();
+  test::TempDir dir;
+  const std::string path = (dir.path() / "m.parquet").string();
+  ParquetSchema schema;
+  schema.addColumn("frame_index", ParquetType::kInt64)
+      .addFloat32Matrix("action.interleaved", 2, 32)
+      .addFloat32List("after", 3);
+  EXPECT_THROW(ParquetSchema().addFloat32Matrix("bad", 0, 3), std::invalid_argument);
+  ParquetWriteOptions options;
+  options.row_group_rows = 128;
+  options.page_bytes = 4096;  // several pages per group
+  options.metadata = {{"huggingface", huggingfaceFeatures(schema)}};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1, 1);
+  const std::size_t rows = 500;
+  std::vector<std::vector<float>> m(rows, std::vector<float>(64)), after(rows, std::vector<float>(3));
+  {
+    ParquetWriter writer(path, schema, options);
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (auto& v : m[r]) v = u(rng);
+      for (auto& v : after[r]) v = u(rng);
+      writer.appendRow({static_cast<std::int64_t>(r), m[r], after[r]});
+    }
+    EXPECT_THROW(writer.appendRow({std::int64_t{0}, std::vector<float>(63), after[0]}), std::invalid_argument);
+    writer.close();
+  }
+  auto nested = [](const std::vector<float>& v) {
+    json rows_json = json::array();
+    for (int i = 0; i < 2; ++i)
+      rows_json.push_back(listOf(std::vector<float>(v.begin() + 32 * i, v.begin() + 32 * (i + 1))));
+    return rows_json;
+  };
+  const json read = readWithHyparquet(path);
+  ASSERT_FALSE(read.is_null());
+  expectValues(read, "action.interleaved", m, nested);
+  expectValues(read, "after", after, listOf);
+  EXPECT_EQ(read.at("row_groups").size(), 4u);
+  EXPECT_EQ(read.at("schema"),
+            json::array({schemaElement("schema", nullptr, nullptr, 3), schemaElement("frame_index", "INT64", "REQUIRED"),
+                         schemaElement("action.interleaved", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+                         schemaElement("list", nullptr, "REPEATED", 1),
+                         schemaElement("element", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "REQUIRED"),
+                         schemaElement("after", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "REQUIRED")}));
+  EXPECT_EQ(read.at("row_groups")[0].at("columns")[1].at("path_in_schema"),
+            json::array({"action.interleaved", "list", "element", "list", "element"}));
+  const json hf = json::parse(huggingfaceFeatures(schema));
+  EXPECT_EQ(hf["info"]["features"]["action.interleaved"],
+            json({{"shape", {2, 32}}, {"dtype", "float32"}, {"_type", "Array2D"}}));
+
+  // arrow-rs: a List<List<Float32>> column with the same values.
+  const std::string out_json = path + ".arrow.json";
+  std::string out;
+  ASSERT_EQ(test::run("node " + shellQuote(std::string(EGOTWIN_PARQUET_READER_DIR) + "/read_parquet_arrow.mjs") +
+                          " " + shellQuote(path) + " " + shellQuote(out_json),
+                      out),
+            0)
+      << tail(out);
+  std::ifstream in(out_json);
+  const json arrow = json::parse(in);
+  EXPECT_EQ(arrow.at("types")[1], "List<List<Float32>>");
+  const json& values = arrow.at("columns")[1].at("values");
+  ASSERT_EQ(values.size(), rows);
+  for (std::size_t r = 0; r < rows; r += 37) EXPECT_EQ(values[r], nested(m[r])) << "row " << r;
+}
+
 // pyarrow, where it is installed (Debian 12 packages none): the reader HF
 // datasets and LeRobot use.
 TEST(ParquetWriter, EveryColumnTypeReadsBackWithPyarrow) {

@@ -699,6 +699,7 @@ struct DatasetExport::Impl {
     FrameRenderOptions fo = options.frame;
     fo.cameras = cameras;
     fo.human = any_human;
+    if (fo.human && !fo.human_video) fo.human_video = humanVideoOf(source.timeline->log());
     fo.passes.depth = fo.passes.segmentation = false;
     FrameRenderer renderer(model, *context, source.scene, fo);
     // Black frames for a human episode's wrist cameras; the ego camera's human view.

@@ -688,6 +688,11 @@ TeleopLog importEgoDex(const std::string& path, const ImportOptions& options, co
     warn.add("no /camera/intrinsic");
   }
 
+  // EgoDex keeps each episode's video beside it (<n>.hdf5, <n>.mp4): the
+  // human view of the paired data (replay/render_job.h, HumanVideo).
+  const fs::path video = fs::path(path).replace_extension(".mp4");
+  if (fs::exists(video)) log.meta.extra["video"] = fs::absolute(video).lexically_normal().string();
+
   if (!h5.exists("/confidences")) warn.add("no /confidences: every keypoint confidence is taken as 1");
 
   std::size_t camera_gaps = 0;

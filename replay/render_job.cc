@@ -64,6 +64,10 @@ struct FrameRenderer::Impl {
   std::array<std::vector<std::size_t>, 2> human_items;
   twin::HumanHandModel human_model;
   int head_frame = -1;
+  // The human video, read forward frame by frame as the replay goes.
+  cv::VideoCapture video;
+  long video_frame = -1;  // the index of `video_image`
+  cv::Mat video_image;    // BGR
 
   Impl(std::shared_ptr<const twin::RobotModel> m, const render::EglContext& context, const FrameRenderOptions& o)
       : model(std::move(m)),
@@ -71,6 +75,37 @@ struct FrameRenderer::Impl {
         achieved(*model),
         target(*model),
         human_model(twin::standardHumanHand(o.human_hand_length)) {}
+
+  // The video's frame for log time t, warped to `camera`; false past its end.
+  bool videoView(const HumanVideo& v, const twin::CameraDesc& camera, double t, render::Image& out) {
+    const long k = std::lround((t - v.start_s) * v.fps);
+    if (k < 0) return false;
+    if (k < video_frame) {
+      video.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(k));
+      video_frame = k - 1;
+    }
+    while (video_frame < k) {
+      if (!video.read(video_image)) return false;
+      ++video_frame;
+    }
+    // Target pixel u_c = K_c K_v^-1 u_v: one centre of projection, two pinholes.
+    Eigen::Matrix3d K_c;
+    K_c << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1;
+    const Eigen::Matrix3d H = K_c * v.K.inverse();
+    cv::Mat M(3, 3, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
+    cv::Mat warped;
+    cv::warpPerspective(video_image, warped, M, cv::Size(camera.width, camera.height), cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT);
+    out.width = camera.width;
+    out.height = camera.height;
+    out.channels = 3;
+    out.data.resize(static_cast<std::size_t>(camera.width) * camera.height * 3);
+    cv::Mat rgb(camera.height, camera.width, CV_8UC3, out.data.data());
+    cv::cvtColor(warped, rgb, cv::COLOR_BGR2RGB);
+    return true;
+  }
 
   // The human hand's keypoints in the world for this frame, if it has any.
   std::optional<twin::HandKeypoints> humanKeypoints(const TimelineFrame& in, int s) const {
@@ -117,6 +152,11 @@ FrameRenderer::FrameRenderer(std::shared_ptr<const twin::RobotModel> model, cons
     cameras_.push_back(&m.cameras[found]);
   }
   I.head_frame = m.findFrame("head");
+  if (options_.human && options_.human_video) {
+    const HumanVideo& v = *options_.human_video;
+    if (!I.video.open(v.path, cv::CAP_FFMPEG)) throw std::runtime_error(v.path + ": cannot read this video");
+    if (v.fps <= 0) throw std::invalid_argument(v.path + ": the video's frame rate must be positive");
+  }
 
   twin::forwardKinematics(m, m.neutralConfiguration(), I.achieved);
   I.scene = render::robotScene(m, I.achieved);
@@ -164,6 +204,23 @@ FrameRenderer::FrameRenderer(std::shared_ptr<const twin::RobotModel> model, cons
 }
 
 FrameRenderer::~FrameRenderer() = default;
+
+std::optional<HumanVideo> humanVideoOf(const TeleopLog& log) {
+  const auto& extra = log.meta.extra;
+  const auto video = extra.find("video"), intrinsic = extra.find("camera_intrinsic");
+  if (video == extra.end() || intrinsic == extra.end() || !fs::exists(video->second)) return std::nullopt;
+  HumanVideo v;
+  v.path = video->second;
+  try {
+    const auto K = nlohmann::json::parse(intrinsic->second);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) v.K(r, c) = K.at(r).at(c).get<double>();
+    if (const auto rate = extra.find("rate_hz"); rate != extra.end()) v.fps = std::stod(rate->second);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(log.file + ": camera_intrinsic or rate_hz in its metadata unreadable (" + e.what() + ")");
+  }
+  return v;
+}
 
 void FrameRenderer::render(const ReplayFrame& frame, const TimelineFrame& input, RenderedViews& out) {
   Impl& I = *impl_;
@@ -227,7 +284,12 @@ void FrameRenderer::render(const ReplayFrame& frame, const TimelineFrame& input,
   color_only.depth = color_only.segmentation = false;
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     const Eigen::Isometry3d X_WC = render::cameraPose(m, I.achieved, I.camera_index[c]);
-    render::RenderedFrame f = I.renderer.render(I.scene, *cameras_[c], X_WC, color_only);
+    const auto& video = options_.human_video;
+    render::RenderedFrame f;
+    // The demonstration's own video where it has one for this camera, else
+    // (and past the video's end) the human hand model.
+    if (!(video && video->camera == cameras_[c]->name && I.videoView(*video, *cameras_[c], frame.t, f.color)))
+      f = I.renderer.render(I.scene, *cameras_[c], X_WC, color_only);
     if (options_.skeleton) {
       cv::Mat rgb = rgbView(f.color);
       render::drawStrokes(rgb, render::skeletonStrokes(*cameras_[c], X_WC, human_hands, options_.overlay),
@@ -309,7 +371,9 @@ nlohmann::json runRenderJob(std::shared_ptr<const twin::RobotModel> model, Repla
                             const std::function<void(std::size_t, std::size_t)>& progress) {
   if (options.every < 1) throw std::invalid_argument("render: --every must be at least 1");
   if (&replay.model() != model.get()) throw std::invalid_argument("render: the replay runs another model");
-  FrameRenderer frames(model, context, scene, options.frame);
+  FrameRenderOptions frame_options = options.frame;
+  if (frame_options.human && !frame_options.human_video) frame_options.human_video = humanVideoOf(timeline.log());
+  FrameRenderer frames(model, context, scene, frame_options);
   const fs::path out(out_dir);
   fs::create_directories(out);
   const auto& cameras = frames.cameras();
@@ -368,6 +432,7 @@ nlohmann::json runRenderJob(std::shared_ptr<const twin::RobotModel> model, Repla
   summary["frames_per_s"] = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
   summary["scene"] = scene ? scene->name : "";
   summary["human"] = options.frame.human;
+  summary["human_video"] = frame_options.human_video ? frame_options.human_video->path : "";
   summary["skeleton"] = options.frame.skeleton;
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     const twin::CameraDesc& cam = *cameras[c];

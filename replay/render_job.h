@@ -15,6 +15,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,11 +30,29 @@
 
 namespace egotwin::replay {
 
+// The human demonstration's own video (an EgoDex episode's MP4 beside its
+// HDF5): from the head camera, so it stands in for the rendered human hand
+// model in that camera's human view, warped from the video's intrinsics to
+// the camera's (the same centre of projection, another pinhole).
+struct HumanVideo {
+  std::string path;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // px, the video's pinhole intrinsics
+  double fps = 30;      // Hz: frame k shows log time start_s + k / fps
+  double start_s = 0;   // s
+  std::string camera = "ego";  // the robot camera it stands in for
+};
+
+// The log's own video, where its metadata names one that exists and gives
+// its intrinsics (the EgoDex importer records `video`, `camera_intrinsic`
+// and `rate_hz`).
+std::optional<HumanVideo> humanVideoOf(const TeleopLog& log);
+
 struct FrameRenderOptions {
   std::vector<std::string> cameras;  // the robot config's camera names; empty: every camera
   bool skeleton = true;              // the finger skeleton overlay on colour images
   bool human = false;                // also the human embodiment
   double human_hand_length = 0.19;   // m, of the human hand model drawn
+  std::optional<HumanVideo> human_video;  // with human: that camera's human view from the video
   render::RenderPasses passes;       // colour, depth, segmentation
   render::RendererOptions renderer;
   render::OverlayStyle overlay;

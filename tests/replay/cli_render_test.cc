@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -86,6 +87,58 @@ TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
   }
   // Nothing half-written is left.
   for (const auto& n : names) EXPECT_EQ(n.find(".partial"), std::string::npos) << n;
+}
+
+// A log with its own video (as the EgoDex importer records one): the human
+// ego view is the video's frame for the time, warped from the video's
+// intrinsics to the ego camera's, not the rendered hand model.
+TEST(CliRender, TheHumanViewIsTheLogsOwnVideoWhereItHasOne) {
+  std::string why;
+  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  test::TempDir dir;
+  std::string out;
+  const fs::path log = dir.path() / "demo.jsonl", video = dir.path() / "demo.mp4";
+  ASSERT_EQ(test::run(egotwin("synth-log --scenario hand-exercise --duration 1 --out " + log.string()), out), 0) << out;
+  // 640x480 at 30 Hz, f = 500 px, every frame one flat colour.
+  auto colour = [](int k) { return cv::Vec3b(static_cast<uchar>(20 + 7 * k), static_cast<uchar>(200 - 5 * k), 90); };
+  {
+    cv::VideoWriter writer(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30,
+                           cv::Size(640, 480));
+    ASSERT_TRUE(writer.isOpened());
+    for (int k = 0; k < 30; ++k) writer.write(cv::Mat(480, 640, CV_8UC3, cv::Scalar(colour(k)[0], colour(k)[1], colour(k)[2])));
+  }
+  // The log's metadata names the video, its intrinsics and rate.
+  std::ifstream in(log);
+  std::string first, rest((std::istreambuf_iterator<char>(in.rdbuf())), {});
+  std::getline(std::stringstream(rest), first);
+  nlohmann::json meta = nlohmann::json::parse(first);
+  meta["video"] = video.string();
+  meta["camera_intrinsic"] = "[[500, 0, 320], [0, 500, 240], [0, 0, 1]]";
+  meta["rate_hz"] = "30";
+  in.close();
+  std::ofstream(log, std::ios::trunc) << meta.dump() << rest.substr(first.size());
+  const fs::path o = dir.path() / "out";
+  ASSERT_EQ(test::run(egotwin("render " + log.string() +
+                              " --human --cameras ego --overlay none --scene none --every 30 --no-video --out " +
+                              o.string()),
+                      out),
+            0)
+      << out;
+  std::ifstream s(o / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(s)["human_video"], video.string());
+  for (int f : {0, 30, 60}) {
+    char n[16];
+    std::snprintf(n, sizeof n, "%06d", f);
+    const cv::Mat human = cv::imread((o / ("human_ego_" + std::string(n) + ".png")).string(), cv::IMREAD_COLOR);
+    ASSERT_EQ(human.cols, 1280) << f;
+    // Replay frame f at 100 Hz: log time f / 100 s, video frame round(0.3 f).
+    const cv::Vec3b want = colour(static_cast<int>(std::lround(0.3 * f)));
+    const cv::Vec3b got = human.at<cv::Vec3b>(360, 640);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(got[ch], want[ch], 8) << "frame " << f << " channel " << ch;
+    // The video's left edge (u = 0) lands at 640 + (0 - 320) / 500 * 700 = 192 px; left of it, nothing.
+    EXPECT_EQ(human.at<cv::Vec3b>(360, 186), cv::Vec3b(0, 0, 0)) << f;
+    EXPECT_NE(human.at<cv::Vec3b>(360, 198), cv::Vec3b(0, 0, 0)) << f;
+  }
 }
 
 TEST(CliRender, UnknownCamerasAndScenesAreNamed) {

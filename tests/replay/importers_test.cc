@@ -5,6 +5,8 @@
 #include "replay/importers.h"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
@@ -542,6 +544,11 @@ TEST(ImportEgoDex, TaskAttributesAndIntrinsics) {
   EXPECT_NEAR(K[0][2].get<double>(), 960.0, 1e-9);
   EXPECT_NEAR(K[1][2].get<double>(), 540.0, 1e-9);
   EXPECT_NEAR(K[2][2].get<double>(), 1.0, 1e-9);
+
+  // No video beside the episode: none recorded; with one, its absolute path.
+  EXPECT_EQ(log.meta.extra.count("video"), 0u);
+  std::ofstream(dir.path() / "1.mp4") << "not checked here";
+  EXPECT_EQ(importLog(path, ImportFormat::kEgoDex, {}).meta.extra.at("video"), (dir.path() / "1.mp4").string());
 
   e.vlen_attrs = {{"llm_description", "Put the cup on the plate."}, {"which_llm_description", "1"}};
   e.fixed_attrs.clear();

@@ -2,8 +2,10 @@ add_library(egotwin_replay
   assets.cc
   audit_report.cc
   chart.cc
+  commands.cc
   importers.cc
   inspect.cc
+  jobs.cc
   log_input.cc
   log_io.cc
   map_sample.cc
@@ -12,6 +14,8 @@ add_library(egotwin_replay
   replay_engine.cc
   replay_report.cc
   robot_loading.cc
+  server.cc
+  stream_session.cc
   synthetic_operator.cc
   timeline.cc
 )
@@ -26,6 +30,15 @@ endif()
 # which a CXX-only project cannot.
 pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_replay PRIVATE PkgConfig::LIBHDF5)
+# CivetWeb serves HTTP and the WebSocket stream (replay/server.cc).
+# Found by hand: Debian's civetweb-config.cmake also wants the civetweb
+# program, which libcivetweb-dev does not install.
+find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
+find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
+target_include_directories(egotwin_replay PRIVATE ${CIVETWEB_INCLUDE_DIR})
+target_link_libraries(egotwin_replay PRIVATE ${CIVETWEB_LIBRARY} ${CMAKE_DL_LIBS})
+find_package(Threads REQUIRED)
+target_link_libraries(egotwin_replay PUBLIC Threads::Threads)
 # libpng writes the audit's charts (replay/chart.cc).
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 target_link_libraries(egotwin_replay PRIVATE PkgConfig::LIBPNG)

@@ -191,6 +191,7 @@ nlohmann::json auditLog(const Timeline& timeline, std::shared_ptr<const twin::Ro
       csv += std::to_string(f.index) + "," + fmt(f.t) + "," + config.name + "," + std::to_string(close.size()) + "," +
              fmt(max_depth) + "," + fmt(excess) + "," + (dir_n ? fmt(dir_sum / dir_n) : "") + "," +
              (pinch_n ? fmt(pinch_sum / pinch_n) : "") + "," + pair_list + "\n";
+      if (options.on_frame) options.on_frame();
     });
 
     nlohmann::json mj;

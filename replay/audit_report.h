@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ namespace egotwin::replay {
 struct AuditOptions {
   int worst_frames = 10;  // listed per mapping
   std::vector<twin::HandSide> sides = {twin::HandSide::kLeft, twin::HandSide::kRight};
+  // After each audited frame of each mapping (progress, cancel: it may throw to stop the audit).
+  std::function<void()> on_frame;
 };
 
 // Audits each mapping (preset name or file) and writes the three outputs

@@ -9,18 +9,18 @@
 #include <sstream>
 #include <functional>
 #include <iostream>
+#include <memory>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include "replay/assets.h"
-#include "replay/audit_report.h"
+#include "replay/commands.h"
+#include "replay/server.h"
 #include "replay/inspect.h"
 #include "replay/log_input.h"
-#include "replay/replay_report.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
-#include "replay/dataset_export.h"
-#include "replay/render_job.h"
 #endif
 #include "twin/task_scene.h"
 #include "replay/synthetic_operator.h"
@@ -142,6 +142,7 @@ class Progress {
     std::fprintf(stderr, "\r%s %3d%% (%zu/%zu)", what_.c_str(), pct, done, total_);
     if (done == total_) std::fprintf(stderr, "\n");
   }
+  const std::string& what() const { return what_; }
 
  private:
   std::string what_;
@@ -150,19 +151,21 @@ class Progress {
   int last_ = -1;
 };
 
-struct LogArgs {
-  std::string log;
-  std::string from;  // native, manus-csv, egodex, keypoints-csv; empty: by the file
-  std::string side;  // the hand of a one-hand file
-  double fps = 0;
+// The command functions' hooks for a terminal: text on stdout, warnings on
+// stderr, a progress line per stage.
+egotwin::replay::CommandHooks cliHooks() {
+  egotwin::replay::CommandHooks hooks;
+  hooks.out = &std::cout;
+  hooks.warnings = &std::cerr;
+  auto progress = std::make_shared<std::optional<Progress>>();
+  hooks.progress = [progress](const std::string& what, std::size_t done, std::size_t total) {
+    if (!*progress || (*progress)->what() != what) progress->emplace(what, total);
+    (*progress)->update(done);
+  };
+  return hooks;
+}
 
-  egotwin::replay::TeleopLog open(egotwin::replay::LogReadReport* report) const {
-    egotwin::replay::ImportOptions o;
-    if (!side.empty()) o.side = egotwin::twin::parseHandSide(side);
-    o.fps = fps;
-    return egotwin::replay::openLog(log, from, o, report);
-  }
-};
+using LogArgs = egotwin::replay::LogSource;
 
 void addLogOptions(CLI::App* cmd, LogArgs& a) {
   cmd->add_option("log", a.log, "the log: native .jsonl or .csv (docs/log-format.md), or a file --from reads")
@@ -175,268 +178,28 @@ void addLogOptions(CLI::App* cmd, LogArgs& a) {
   cmd->add_option("--fps", a.fps, "frame rate of a keypoint CSV indexed by frame (Hz)");
 }
 
-struct ReplayArgs {
-  LogArgs log;
-  RobotRequest robot;
-  std::string mapping;      // preset or file, both hands; empty: the robot's default
-  std::string hands = "both";  // which hands to map: left, right, both
-  std::string calibration;  // default assets/calibration/quest_r1pro.yaml
-  std::string out;
-  bool no_physics = false;
-  bool no_self_contact = false;
-  double rate = 100;
-  int solver_iterations = 100;
-  bool no_limit_rows = false;
-};
-
-// What replay, render and export share: the log, the robot, both hand
-// maps and the wrist calibration, ready for a Replay.
-struct PreparedReplay {
-  egotwin::replay::TeleopLog log;
-  std::shared_ptr<const egotwin::twin::RobotModel> model;
-  std::string mapping_name;
-  std::array<std::shared_ptr<const egotwin::retarget::HandMap>, 2> maps;
-  egotwin::retarget::WristCalibration calibration;
-  egotwin::replay::ReplayOptions options;
-};
-
-PreparedReplay prepareReplay(const ReplayArgs& a) {
-  namespace rp = egotwin::replay;
-  namespace rt = egotwin::retarget;
-  using egotwin::twin::HandSide;
-  PreparedReplay p;
-  const std::string assets = rp::findAssetsDir();
-  rp::LogReadReport read_report;
-  p.log = a.log.open(&read_report);
-  for (const auto& w : read_report.warnings) std::cerr << "egotwin: warning: " << w << "\n";
-  RobotRequest request = a.robot;
-  if (request.robot.empty()) request.robot = p.log.meta.robot.empty() ? "r1pro_tesollo" : p.log.meta.robot;
-  p.model = rp::loadRobot(request);
-  const bool gloves = !p.log.glove[0].empty() || !p.log.glove[1].empty();
-  const std::string mapping =
-      !a.mapping.empty() ? a.mapping
-                         : rp::defaultHandMap(*p.model, gloves ? rt::HandMapInput::kManus : rt::HandMapInput::kKeypointAngles,
-                                              assets + "/maps");
-  const rt::HandMapConfig config = rt::loadHandMap(rt::resolveHandMap(mapping, assets + "/maps"));
-  p.mapping_name = config.name;
-  for (HandSide side : {HandSide::kLeft, HandSide::kRight})
-    if (a.hands == "both" || a.hands == egotwin::twin::toString(side))
-      p.maps[rp::TeleopLog::index(side)] = std::make_shared<rt::HandMap>(config, p.model, side);
-  p.calibration = rt::loadWristCalibration(a.calibration.empty() ? assets + "/calibration/quest_r1pro.yaml"
-                                                                  : a.calibration);
-  p.options.physics = !a.no_physics;
-  p.options.hand_self_contact = !a.no_self_contact;
-  p.options.solver_iterations = a.solver_iterations;
-  p.options.limit_rows = !a.no_limit_rows;
-  return p;
-}
+using ReplayArgs = egotwin::replay::ReplayCommand;
+using RenderArgs = egotwin::replay::RenderCommand;
+using ExportArgs = egotwin::replay::ExportCommand;
+using AuditArgs = egotwin::replay::AuditCommand;
 
 int runReplay(const ReplayArgs& a) {
-  namespace rp = egotwin::replay;
-  const PreparedReplay p = prepareReplay(a);
-  const auto& model = p.model;
-  rp::Replay replay(p.model, p.maps, p.calibration, p.options);
-  const rp::Timeline timeline(p.log, a.rate);
-  rp::ReplayReport report(replay, timeline, fs::path(a.log.log).filename().string());
-  Progress progress("replay", timeline.frameCount());
-  replay.run(timeline, [&](const rp::ReplayFrame& f) {
-    report.add(f);
-    progress.update(f.index + 1);
-  });
-  report.write(a.out);
-  const auto summary = report.summary();
-  std::cout << "replayed " << summary["frames"] << " frames (" << summary["duration_s"].get<double>() << " s) of "
-            << a.log.log << " on " << model->name << " with " << p.mapping_name << "\n";
-  for (const char* side : {"left", "right"}) {
-    const auto& s = summary["sides"][side];
-    std::cout << "  " << side << ": IK success " << s["ik_success"].get<double>() * 100 << "% of "
-              << s["arm_frames"] << " arm frames, hand mapped on " << s["hand_frames"] << " frames, clamped on "
-              << s["hand_clamped_frames"] << "\n";
-  }
-  std::cout << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
+  egotwin::replay::runReplayCommand(a, cliHooks());
   return 0;
-}
-
-struct RenderArgs {
-  ReplayArgs replay;
-  std::string scene = "auto";  // a scene name, a file, auto (the log's task) or none
-  std::string cameras;         // comma-separated; empty: all
-  std::string overlay = "skeleton";
-  int every = 10;
-  bool human = false;
-  bool no_video = false;
-  bool no_images = false;
-  double lod = 1.0;
-  double duration = 0;  // s, 0: the whole log
-};
-
-// The scene file a --scene value names, or "" for none.
-std::string resolveScene(const std::string& scene, const egotwin::replay::TeleopLog& log) {
-  const std::string dir = egotwin::replay::findAssetsDir() + "/scenes";
-  if (scene == "none") return "";
-  if (scene == "auto") {
-    const auto it = log.meta.extra.find("scenario");
-    if (it == log.meta.extra.end()) return "";
-    std::string name = it->second;
-    std::replace(name.begin(), name.end(), '-', '_');
-    return fs::exists(dir + "/" + name + ".yaml") ? dir + "/" + name + ".yaml" : "";
-  }
-  if (fs::exists(scene) && !fs::is_directory(scene)) return scene;
-  if (fs::exists(dir + "/" + scene + ".yaml")) return dir + "/" + scene + ".yaml";
-  std::string names;
-  for (const auto& n : egotwin::twin::sceneNames(dir)) names += (names.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("no scene '" + scene + "'; the shipped scenes: " + names +
-                              " (or a scene file, auto, none)");
 }
 
 int runRender(const RenderArgs& a) {
-#if EGOTWIN_HAVE_EGL
-  namespace rp = egotwin::replay;
-  PreparedReplay p = prepareReplay(a.replay);
-  if (a.duration > 0) rp::keepFirstSeconds(p.log, a.duration);
-  const std::string scene_file = resolveScene(a.scene, p.log);
-  std::optional<egotwin::twin::TaskScene> scene;
-  if (!scene_file.empty()) scene = egotwin::twin::loadTaskScene(scene_file);
-  std::string why;
-  if (!egotwin::render::eglAvailable(&why)) throw std::runtime_error("rendering needs EGL and OpenGL 3.3: " + why);
-  const egotwin::render::EglContext context;
-  rp::RenderJobOptions options;
-  options.every = a.every;
-  options.video = !a.no_video;
-  options.images = !a.no_images;
-  options.frame.skeleton = a.overlay == "skeleton";
-  options.frame.human = a.human;
-  options.frame.renderer.lod_ratio = a.lod;
-  if (!a.cameras.empty()) {
-    std::stringstream list(a.cameras);
-    for (std::string c; std::getline(list, c, ',');)
-      if (!c.empty()) options.frame.cameras.push_back(c);
-  }
-  rp::Replay replay(p.model, p.maps, p.calibration, p.options);
-  const rp::Timeline timeline(p.log, a.replay.rate);
-  Progress progress("render", (timeline.frameCount() + a.every - 1) / std::max(a.every, 1));
-  const auto summary = rp::runRenderJob(p.model, replay, timeline, scene ? &*scene : nullptr, context, options,
-                                        a.replay.out, [&](std::size_t done, std::size_t) { progress.update(done); });
-  std::cout << "rendered " << summary["frames"] << " frames of " << a.replay.log.log << " on " << p.model->name
-            << (scene ? " in the " + scene->name + " scene" : std::string()) << " with " << context.renderer()
-            << " (" << summary["frames_per_s"].get<double>() << " frames/s)\n";
-  std::cout << "  wrote " << a.replay.out << "/: per camera <camera>_NNNNNN.png, _depth_ (mm), _seg_, "
-            << "<camera>.mp4, <camera>.yaml" << (a.human ? ", and the human_ views" : "") << ", summary.json\n";
+  egotwin::replay::runRenderCommand(a, cliHooks());
   return 0;
-#else
-  throw std::runtime_error("this egotwin was built without EGL (EGOTWIN_WITH_EGL=OFF): rendering is unavailable");
-#endif
 }
 
-struct ExportArgs {
-  std::vector<std::string> logs;
-  ReplayArgs replay;  // its log and out unused: logs and out below
-  std::string format = "lerobot";
-  std::string out;
-  double fps = 30;
-  std::string cameras;  // comma-separated; empty: all
-  std::string embodiment = "robot";
-  std::string scene = "auto";
-  std::string overlay = "skeleton";
-  double lod = 1.0;
-  double duration = 0;  // s per log, 0: whole logs
-};
-
-// Replays each log and writes its episodes into one dataset, resuming a
-// dataset an earlier run of the same export left unfinished.
 int runExport(const ExportArgs& a) {
-#if EGOTWIN_HAVE_EGL
-  namespace rp = egotwin::replay;
-  std::string why;
-  if (!egotwin::render::eglAvailable(&why)) throw std::runtime_error("exporting needs EGL and OpenGL 3.3: " + why);
-  const egotwin::render::EglContext context;
-  rp::DatasetExportOptions options;
-  options.format = rp::parseDatasetFormat(a.format);
-  options.fps = a.fps;
-  options.embodiment = rp::parseEmbodimentChoice(a.embodiment);
-  options.frame.skeleton = a.overlay == "skeleton";
-  options.frame.renderer.lod_ratio = a.lod;
-  std::stringstream list(a.cameras);
-  for (std::string c; std::getline(list, c, ',');)
-    if (!c.empty()) options.frame.cameras.push_back(c);
-  std::optional<rp::DatasetExport> dataset;
-  for (std::size_t i = 0; i < a.logs.size(); ++i) {
-    ReplayArgs r = a.replay;
-    r.log.log = a.logs[i];
-    PreparedReplay p = prepareReplay(r);
-    if (a.duration > 0) rp::keepFirstSeconds(p.log, a.duration);
-    if (!dataset) dataset.emplace(a.out, p.model, context, options);
-    if (dataset->logDone(i)) {
-      std::cout << "  " << a.logs[i] << ": whole already, kept\n";
-      continue;
-    }
-    const std::string scene_file = resolveScene(a.scene, p.log);
-    std::optional<egotwin::twin::TaskScene> scene;
-    if (!scene_file.empty()) scene = egotwin::twin::loadTaskScene(scene_file);
-    rp::Replay replay(p.model, p.maps, p.calibration, p.options);
-    const rp::Timeline timeline(p.log, a.replay.rate);
-    const rp::ExportSource source{fs::path(a.logs[i]).filename().string(), &replay, &timeline, scene ? &*scene : nullptr};
-    Progress progress("export " + source.name, dataset->framesOf(source));
-    const int n = dataset->addLog(i, source, [&](std::size_t done, std::size_t) { progress.update(done); });
-    std::cout << "  " << a.logs[i] << ": " << n << " episode(s) of " << dataset->framesOf(source) << " frames\n";
-  }
-  const auto summary = dataset->summary();
-  std::cout << "exported " << summary["episodes"] << " episodes (" << summary["frames"] << " frames at " << a.fps
-            << " fps, " << a.format << ") into " << a.out << "\n";
+  egotwin::replay::runExportCommand(a, cliHooks());
   return 0;
-#else
-  throw std::runtime_error("this egotwin was built without EGL (EGOTWIN_WITH_EGL=OFF): exporting is unavailable");
-#endif
 }
-
-struct AuditArgs {
-  LogArgs log;
-  RobotRequest robot;
-  std::string mappings;  // comma-separated; empty: the robot's default
-  std::string hands = "both";
-  std::string calibration;
-  std::string out;
-  double rate = 100;
-};
 
 int runAudit(const AuditArgs& a) {
-  namespace rp = egotwin::replay;
-  namespace rt = egotwin::retarget;
-  using egotwin::twin::HandSide;
-  const std::string assets = rp::findAssetsDir();
-  rp::LogReadReport read_report;
-  const rp::TeleopLog log = a.log.open(&read_report);
-  for (const auto& w : read_report.warnings) std::cerr << "egotwin: warning: " << w << "\n";
-  RobotRequest request = a.robot;
-  if (request.robot.empty()) request.robot = log.meta.robot.empty() ? "r1pro_tesollo" : log.meta.robot;
-  const auto model = rp::loadRobot(request);
-  std::vector<std::string> mappings;
-  for (size_t start = 0; start < a.mappings.size();) {
-    const size_t comma = a.mappings.find(',', start);
-    const std::string name = a.mappings.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!name.empty()) mappings.push_back(name);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (mappings.empty()) {
-    const bool gloves = !log.glove[0].empty() || !log.glove[1].empty();
-    mappings.push_back(rp::defaultHandMap(*model, gloves ? rt::HandMapInput::kManus : rt::HandMapInput::kKeypointAngles,
-                                          assets + "/maps"));
-  }
-  const rt::WristCalibration calibration = rt::loadWristCalibration(
-      a.calibration.empty() ? assets + "/calibration/quest_r1pro.yaml" : a.calibration);
-  rp::AuditOptions options;
-  if (a.hands != "both") options.sides = {egotwin::twin::parseHandSide(a.hands)};
-  const rp::Timeline timeline(log, a.rate);
-  const auto report = rp::auditLog(timeline, model, mappings, calibration, assets + "/maps", a.out,
-                                   fs::path(a.log.log).filename().string(), options);
-  std::cout << "audited " << timeline.frameCount() << " frames of " << a.log.log << " on " << model->name << "\n";
-  for (const auto& [name, m] : report["mappings"].items()) {
-    std::cout << "  " << name << ": " << m["share_in_collision"].get<double>() * 100 << "% of frames in self-collision, "
-              << m["pairs"].size() << " pairs ever in contact, " << m["limit_violations"].size()
-              << " joints past a limit before clamping\n";
-  }
-  std::cout << "  wrote " << a.out << "/{report.json, frames.csv, audit.png}\n";
+  egotwin::replay::runAuditCommand(a, cliHooks());
   return 0;
 }
 
@@ -551,6 +314,45 @@ int runImport(const ImportArgs& a) {
   std::size_t samples = log.headset.size() + log.subtasks.size();
   for (int s = 0; s < 2; ++s) samples += log.glove[s].size() + log.controller[s].size() + log.keypoints[s].size();
   std::cout << "imported " << samples << " samples from " << a.log.log << " into " << a.out << "\n";
+  return 0;
+}
+
+struct ServeArgs {
+  std::string listen = "127.0.0.1:8700";
+  std::string data_root = ".";
+  std::string state_dir = "egotwin-state";
+  std::string token_file;
+  int workers = 1;
+  double watchdog_ms = 250;
+  std::size_t max_body = 1 << 20;
+};
+
+// Serves until SIGTERM or SIGINT, then stops accepting and lets running
+// jobs finish (queued ones stay queued in the state folder).
+int runServe(const ServeArgs& a) {
+  egotwin::replay::ServerOptions o;
+  o.listen = a.listen;
+  o.data_root = a.data_root;
+  o.state_dir = a.state_dir;
+  if (!a.token_file.empty()) o.token = egotwin::replay::readTokenFile(a.token_file);
+  o.workers = a.workers;
+  o.watchdog_s = a.watchdog_ms / 1000;
+  o.max_body_bytes = a.max_body;
+  // Blocked before any thread starts, so only sigwait below sees them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  egotwin::replay::Server server(o);
+  std::cout << "egotwin serve: listening on http://" << a.listen.substr(0, a.listen.rfind(':')) << ":"
+            << server.port() << " (data root " << a.data_root << ", state " << a.state_dir << ", "
+            << a.workers << " worker(s)" << (o.token.empty() ? "" : ", token required") << ")" << std::endl;
+  int sig = 0;
+  sigwait(&signals, &sig);
+  std::cout << "egotwin serve: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", draining" << std::endl;
+  server.stop();
+  std::cout << "egotwin serve: stopped" << std::endl;
   return 0;
 }
 
@@ -750,6 +552,28 @@ int main(int argc, char** argv) {
   addLogOptions(import_cmd, import.log);
   import_cmd->add_option("--out", import.out, "the native log to write (.jsonl or .csv)")->required();
   import_cmd->callback([&] { command = [&] { return runImport(import); }; });
+
+  ServeArgs serve;
+  auto* serve_cmd = app.add_subcommand(
+      "serve", "serve batch jobs (replay, audit, render, export) over HTTP and live teleop over a WebSocket "
+               "(docs/server.md)");
+  serve_cmd->add_option("--listen", serve.listen, "HOST:PORT to listen on (port 0: any free port, printed)")
+      ->capture_default_str();
+  serve_cmd->add_option("--data-root", serve.data_root, "folder job logs are named relative to")->capture_default_str();
+  serve_cmd->add_option("--state-dir", serve.state_dir, "folder the jobs and their artifacts persist in")
+      ->capture_default_str();
+  serve_cmd->add_option("--token-file", serve.token_file,
+                        "file whose first line is the token every request must bring as 'Authorization: Bearer'");
+  serve_cmd->add_option("--workers", serve.workers, "job worker threads (0: jobs stay queued)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  serve_cmd->add_option("--watchdog-ms", serve.watchdog_ms,
+                        "a stream silent this long holds its last safe targets and says so (ms)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve_cmd->add_option("--max-body", serve.max_body, "largest request body and stream message (bytes)")
+      ->capture_default_str();
+  serve_cmd->callback([&] { command = [&] { return runServe(serve); }; });
 
   try {
     app.parse(argc, argv);

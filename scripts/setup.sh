@@ -20,6 +20,8 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libmeshoptimizer-dev ffmpeg
+  # the server (HTTP + WebSocket) and its test clients
+  libcivetweb-dev curl python3-websockets
 )
 
 # Node.js runs hyparquet, the independent reader of our Parquet files in the

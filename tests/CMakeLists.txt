@@ -47,6 +47,7 @@ add_executable(egotwin_tests
   replay/timeline_test.cc
   replay/importers_test.cc
   replay/synthetic_operator_test.cc
+  replay/server_test.cc
 )
 target_include_directories(egotwin_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(egotwin_tests PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
@@ -77,7 +78,7 @@ endif()
 gtest_discover_tests(egotwin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(egotwin-bench bench/egotwin_bench.cc bench/ik_bench.cc bench/retarget_bench.cc bench/replay_bench.cc
-  bench/audit_bench.cc)
+  bench/audit_bench.cc bench/stream_bench.cc)
 target_include_directories(egotwin-bench PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
   ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)

@@ -42,5 +42,6 @@ nlohmann::json benchReplay();
 nlohmann::json benchAudit();
 nlohmann::json benchRender();  // an error object where EGL is unavailable or not built
 nlohmann::json benchExport();  // the same
+nlohmann::json benchStream();  // 4 WebSocket streams at 100 Hz; EGOTWIN_BENCH_STREAM_S bounds it (default 60 s)
 
 }  // namespace egotwin::bench

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
       {"retarget", egotwin::bench::benchRetarget},
       {"replay", egotwin::bench::benchReplay},
       {"audit", egotwin::bench::benchAudit},
+      {"stream", egotwin::bench::benchStream},
 #if EGOTWIN_HAVE_EGL
       {"render", egotwin::bench::benchRender},
       {"export", egotwin::bench::benchExport},

@@ -1,0 +1,51 @@
+// The GUI-less server: batch jobs over HTTP/JSON and live teleop over a
+// WebSocket, on CivetWeb.
+//
+// Ports: in  HTTP requests (/v1/jobs, /v1/robots, /v1/health, /metrics),
+//            WebSocket /v1/stream messages (open, sample);
+//        out JSON responses, job artifacts, per-sample targets messages
+//            (replay/stream_session.h), watchdog messages.
+// Called by `egotwin serve` (replay/main.cc), the server tests and the
+// stream benchmark.
+//
+// Every route is a small function reached through a table (server.cc).
+// Jobs run on their own worker threads (replay/jobs.h); each stream has a
+// thread that answers the newest sample and counts the ones it skipped.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+namespace egotwin::replay {
+
+struct ServerOptions {
+  std::string listen = "127.0.0.1:8700";  // HOST:PORT; port 0: any free one (see Server::port)
+  std::string data_root;                  // job logs are relative to it; empty: the working folder
+  std::string state_dir;                  // jobs persist here
+  std::string token;                      // non-empty: every request needs "Authorization: Bearer TOKEN"
+  int workers = 1;                        // job threads
+  std::size_t max_body_bytes = 1 << 20;   // larger requests get 413
+  double watchdog_s = 0.25;               // a stream silent this long holds its last safe targets
+  int http_threads = 32;                  // CivetWeb's connection threads (each stream holds one)
+};
+
+class Server {
+ public:
+  // Starts listening; throws std::runtime_error when it cannot.
+  explicit Server(ServerOptions options);
+  ~Server();  // stop()
+  int port() const;
+  // Stops accepting, closes streams, and lets running jobs finish.
+  void stop();
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads a token file: its first line, trimmed; throws when empty or unreadable.
+std::string readTokenFile(const std::string& path);
+
+}  // namespace egotwin::replay

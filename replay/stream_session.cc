@@ -1,0 +1,195 @@
+#include "replay/stream_session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "replay/assets.h"
+#include "replay/replay_engine.h"
+#include "replay/robot_loading.h"
+#include "retarget/dg5f_angles.h"
+#include "retarget/manus.h"
+#include "twin/human_hand.h"
+
+namespace egotwin::replay {
+
+using twin::HandSide;
+
+namespace {
+
+constexpr std::array<HandSide, 2> kSides = {HandSide::kLeft, HandSide::kRight};
+
+std::vector<double> numbers(const nlohmann::json& j, const std::string& field, std::size_t n) {
+  if (!j.is_array() || j.size() != n)
+    throw std::invalid_argument(field + ": expected an array of " + std::to_string(n) + " numbers");
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!j[i].is_number()) throw std::invalid_argument(field + "[" + std::to_string(i) + "]: expected a number");
+    v[i] = j[i].get<double>();
+    if (!std::isfinite(v[i])) throw std::invalid_argument(field + "[" + std::to_string(i) + "]: not finite");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::shared_ptr<const StreamRig> buildStreamRig(const std::string& robot, const std::string& mapping,
+                                                const std::string& calibration) {
+  auto rig = std::make_shared<StreamRig>();
+  const std::string assets = findAssetsDir();
+  RobotRequest request;
+  request.robot = robot.empty() ? "r1pro_tesollo" : robot;
+  rig->model = loadRobot(request);
+  const std::string name =
+      mapping.empty() ? defaultHandMap(*rig->model, retarget::HandMapInput::kManus, assets + "/maps") : mapping;
+  const retarget::HandMapConfig config = retarget::loadHandMap(retarget::resolveHandMap(name, assets + "/maps"));
+  rig->mapping = config.name;
+  for (HandSide side : kSides)
+    rig->maps[TeleopLog::index(side)] = std::make_shared<retarget::HandMap>(config, rig->model, side);
+  rig->calibration = retarget::loadWristCalibration(
+      calibration.empty() ? assets + "/calibration/quest_r1pro.yaml" : calibration);
+  rig->audit = std::make_shared<twin::CollisionAudit>(rig->model);
+  // The arms as the replay builds them: the posture anchors the null space.
+  rig->posture = rig->model->neutralConfiguration();
+  retarget::applyPosture(*rig->model, rig->calibration, rig->posture);
+  for (HandSide side : kSides) {
+    retarget::ArmIkOptions o;
+    o.tip_link = std::string(twin::toString(side)) + "_arm_link7";
+    const retarget::ArmIk plain(rig->model, o);
+    Eigen::VectorXd q(plain.dof());
+    plain.extract(rig->posture, q);
+    o.posture = q;
+    rig->arms[TeleopLog::index(side)] = std::make_shared<retarget::ArmIk>(rig->model, o);
+  }
+  return rig;
+}
+
+StreamSample parseStreamSample(const nlohmann::json& m) {
+  StreamSample s;
+  if (!m.is_object()) throw std::invalid_argument("a sample: expected a JSON object");
+  if (!m.contains("t") || !m["t"].is_number()) throw std::invalid_argument("t: expected a number (s)");
+  s.t = m["t"].get<double>();
+  for (HandSide side : kSides) {
+    const int i = TeleopLog::index(side);
+    const std::string glove = std::string("glove_") + twin::toString(side);
+    if (m.contains(glove) && !m[glove].is_null()) {
+      const auto v = numbers(m[glove], glove, retarget::kGloveValues);
+      std::array<double, 20> a{};
+      std::copy(v.begin(), v.end(), a.begin());
+      s.glove[i] = a;
+    }
+    const std::string ctrl = std::string("controller_") + twin::toString(side);
+    if (m.contains(ctrl) && !m[ctrl].is_null()) {
+      const auto& c = m[ctrl];
+      if (!c.is_object() || !c.contains("p") || !c.contains("q"))
+        throw std::invalid_argument(ctrl + ": expected {\"p\": [x, y, z], \"q\": [x, y, z, w]}");
+      const auto p = numbers(c["p"], ctrl + ".p", 3);
+      const auto q = numbers(c["q"], ctrl + ".q", 4);
+      const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+      if (quat.norm() < 1e-6) throw std::invalid_argument(ctrl + ".q: not a rotation (zero quaternion)");
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = quat.normalized().toRotationMatrix();
+      X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+      s.controller[i] = X;
+    }
+  }
+  return s;
+}
+
+StreamSession::StreamSession(std::shared_ptr<const StreamRig> rig) : rig_(std::move(rig)), data_(*rig_->model) {
+  out_.q = rig_->posture;
+  for (HandSide side : kSides) {
+    const int s = TeleopLog::index(side);
+    const retarget::ArmIk& ik = *rig_->arms[s];
+    Eigen::VectorXd q(ik.dof());
+    ik.extract(rig_->posture, q);
+    trackers_[s] = std::make_unique<retarget::ArmTracker>(ik, q, 1.0, 1 + s);
+    hand_[s] = rig_->maps[s]->initialTargets();
+    rig_->maps[s]->apply(hand_[s], out_.q);
+  }
+}
+
+const StreamTargets& StreamSession::step(const StreamSample& sample) {
+  const twin::RobotModel& m = *rig_->model;
+  // The tracker's step limit wants the time since the last sample; a
+  // client clock that jumps or repeats is bounded to a sane range.
+  const double dt = last_t_ < 0 ? 0.01 : std::clamp(sample.t - last_t_, 1e-3, 0.1);
+  last_t_ = sample.t;
+  out_.t = sample.t;
+  out_.clamped.clear();
+  out_.refused.clear();
+  twin::forwardKinematics(m, out_.q, data_);
+  for (HandSide side : kSides) {
+    const int s = TeleopLog::index(side);
+    const retarget::HandMap& map = *rig_->maps[s];
+    if (sample.glove[s]) {
+      retarget::HandTargets& t = hand_[s];
+      if (map.config().input == retarget::HandMapInput::kManus) {
+        map.map(sample.glove[s]->data(), retarget::kGloveValues, t);
+      } else {
+        const retarget::Dg5fAngles a = retarget::dg5fJointOrderAngles(twin::manusToAnatomical(*sample.glove[s], side), 0);
+        map.map(a.data(), 20, t);
+      }
+      if (t.valid) {
+        for (int o = 0; o < map.outputs(); ++o)
+          if (t.clamped[o]) out_.clamped.push_back(map.jointName(o));
+      } else {
+        out_.refused.push_back(std::string(twin::toString(side)) + ": " + t.problem);
+      }
+      map.apply(t, out_.q);
+    }
+    out_.arm_tracked[s] = false;
+    if (sample.controller[s]) {
+      const retarget::ArmIk& ik = *rig_->arms[s];
+      const Eigen::Isometry3d X_HeadWrist = retarget::wristInHead(rig_->calibration, side, *sample.controller[s]);
+      const Eigen::Isometry3d target =
+          retarget::wristInLink(m, data_, m.linkIndex(ik.options().base_link), X_HeadWrist);
+      if (!started_[s]) {
+        // The first pose: a cold solve from the posture, as the replay starts its arms.
+        Eigen::VectorXd seed(ik.dof()), q(ik.dof());
+        ik.extract(rig_->posture, seed);
+        if (ik.solve(target, seed, q, &rng_).success) trackers_[s]->reset(q);
+        started_[s] = true;
+      }
+      out_.ik[s] = trackers_[s]->track(target, dt);
+      out_.arm_tracked[s] = true;
+      ik.insert(trackers_[s]->q(), out_.q);
+    }
+  }
+  twin::forwardKinematics(m, out_.q, data_);
+  std::vector<twin::LinkPairDistance> close;
+  rig_->audit->check(data_, 0.0, close, &cache_);
+  out_.collisions.clear();
+  for (const auto& d : close)
+    if (d.distance < 0) out_.collisions.push_back(d);
+  return out_;
+}
+
+nlohmann::json StreamSession::jointNames() const {
+  const twin::RobotModel& m = *rig_->model;
+  nlohmann::json arms, hands;
+  for (HandSide side : kSides) {
+    const int s = TeleopLog::index(side);
+    nlohmann::json a = nlohmann::json::array(), h = nlohmann::json::array();
+    for (int c : rig_->arms[s]->coordinates()) a.push_back(m.joint_name[m.q_joint[c]]);
+    for (int o = 0; o < rig_->maps[s]->outputs(); ++o) h.push_back(rig_->maps[s]->jointName(o));
+    arms[twin::toString(side)] = a;
+    hands[twin::toString(side)] = h;
+  }
+  return {{"arm", arms}, {"hand", hands}};
+}
+
+nlohmann::json StreamSession::targetsJson(const StreamTargets& t) const {
+  nlohmann::json arm, hand;
+  for (HandSide side : kSides) {
+    const int s = TeleopLog::index(side);
+    nlohmann::json a = nlohmann::json::array(), h = nlohmann::json::array();
+    for (int c : rig_->arms[s]->coordinates()) a.push_back(t.q[c]);
+    for (int o = 0; o < rig_->maps[s]->outputs(); ++o) h.push_back(t.q[rig_->maps[s]->coordinate(o)]);
+    arm[twin::toString(side)] = a;
+    hand[twin::toString(side)] = h;
+  }
+  return {{"arm_q", arm}, {"hand_q", hand}};
+}
+
+}  // namespace egotwin::replay

@@ -1,0 +1,101 @@
+// A live teleop stream: one operator's glove and controller samples, one at
+// a time, to robot joint targets and self-collision warnings.
+//
+// Ports: in  a StreamSample (20 Manus values per glove, controller poses in
+//            the headset frame, OpenXR axes, m), a StreamRig (model, hand
+//            maps, calibration, collision audit) shared between sessions;
+//        out StreamTargets: arm and hand joint targets, IK residuals, the
+//            clamped joints, the colliding link pairs.
+// Called by the server's /v1/stream WebSocket (replay/server.cc) and the
+// stream benchmark.
+//
+// The same steps as the replay's (replay/replay_engine.cc) per frame: the
+// glove through the side's HandMap, the controller through wristInHead and
+// an ArmTracker warm-started from the last sample, then the CollisionAudit
+// on the targets. The first controller sample of a side is solved cold.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "retarget/arm_ik.h"
+#include "retarget/hand_map.h"
+#include "retarget/wrist_pose.h"
+#include "twin/collision_audit.h"
+#include "twin/kinematics.h"
+#include "twin/robot_model.h"
+
+namespace egotwin::replay {
+
+// What a stream needs that never changes: built once per robot and mapping
+// and shared, read-only, by every session on them.
+struct StreamRig {
+  std::shared_ptr<const twin::RobotModel> model;
+  std::string mapping;  // the hand map's name
+  std::array<std::shared_ptr<const retarget::HandMap>, 2> maps;  // [left, right]
+  retarget::WristCalibration calibration;
+  std::shared_ptr<const twin::CollisionAudit> audit;
+  std::array<std::shared_ptr<const retarget::ArmIk>, 2> arms;
+  Eigen::VectorXd posture;  // rad, (nq): the calibration's posture
+};
+
+// Loads the robot (a preset or config), the map (a preset or file; empty:
+// the robot's glove map) and the calibration (empty: the shipped one).
+std::shared_ptr<const StreamRig> buildStreamRig(const std::string& robot, const std::string& mapping,
+                                                const std::string& calibration = "");
+
+struct StreamSample {
+  double t = 0;  // s, the client's clock
+  std::array<std::optional<std::array<double, 20>>, 2> glove;  // Manus ergonomics (deg), per side
+  std::array<std::optional<Eigen::Isometry3d>, 2> controller;  // X_HeadsetController, per side
+};
+
+// Parses a {"type": "sample", ...} message; throws std::invalid_argument
+// naming the field and what was expected.
+StreamSample parseStreamSample(const nlohmann::json& message);
+
+struct StreamTargets {
+  double t = 0;
+  Eigen::VectorXd q;  // rad, (nq): the whole robot's targets
+  std::array<retarget::TrackResult, 2> ik;
+  std::array<bool, 2> arm_tracked{};  // the side had a controller pose
+  std::vector<std::string> clamped;   // hand joints clamped to a limit this sample
+  std::vector<std::string> refused;   // per side, why a glove sample was refused
+  std::vector<twin::LinkPairDistance> collisions;  // overlapping pairs (distance < 0)
+};
+
+class StreamSession {
+ public:
+  explicit StreamSession(std::shared_ptr<const StreamRig> rig);
+  const StreamRig& rig() const { return *rig_; }
+
+  // One sample to targets; sides without data hold their last targets.
+  const StreamTargets& step(const StreamSample& sample);
+  const StreamTargets& last() const { return out_; }
+
+  // Joint names: each arm's chain and each hand map's outputs.
+  nlohmann::json jointNames() const;
+  // The arm and hand parts of `targets` as {"arm_q": {...}, "hand_q": {...}}.
+  nlohmann::json targetsJson(const StreamTargets& targets) const;
+
+ private:
+  std::shared_ptr<const StreamRig> rig_;
+  std::array<std::unique_ptr<retarget::ArmTracker>, 2> trackers_;
+  std::array<retarget::HandTargets, 2> hand_;
+  std::array<bool, 2> started_{};
+  twin::KinematicsData data_;
+  twin::CollisionCache cache_;
+  std::mt19937 rng_{1};
+  double last_t_ = -1;
+  StreamTargets out_;
+};
+
+}  // namespace egotwin::replay

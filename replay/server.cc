@@ -348,6 +348,20 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
         if (name.find('/') != std::string::npos || name.find("..") != std::string::npos)
           throw std::invalid_argument("robot and mapping are preset names, not paths");
       auto session = std::make_shared<StreamSession>(rig(robot, mapping));
+      if (m.contains("filter")) {
+        // {"min_cutoff": Hz, "beta": s/rad, "d_cutoff": Hz}, each optional.
+        const auto& f = m["filter"];
+        if (!f.is_object()) throw std::invalid_argument("filter: expected {\"min_cutoff\", \"beta\", \"d_cutoff\"}");
+        retarget::OneEuroOptions o;
+        for (const auto& [key, value] : f.items()) {
+          if (!value.is_number()) throw std::invalid_argument("filter." + key + ": expected a number");
+          if (key == "min_cutoff") o.min_cutoff = value.get<double>();
+          else if (key == "beta") o.beta = value.get<double>();
+          else if (key == "d_cutoff") o.d_cutoff = value.get<double>();
+          else throw std::invalid_argument("filter." + key + ": unknown; expected min_cutoff, beta, d_cutoff");
+        }
+        session->setFilter(o);  // throws std::invalid_argument for values out of range
+      }
       double watchdog = options.watchdog_s;
       if (m.contains("watchdog_ms")) {
         if (!m["watchdog_ms"].is_number() || m["watchdog_ms"].get<double>() <= 0)

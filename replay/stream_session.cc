@@ -156,6 +156,11 @@ const StreamTargets& StreamSession::step(const StreamSample& sample) {
       ik.insert(trackers_[s]->q(), out_.q);
     }
   }
+  if (filter_) {
+    // The client's clock, so that a late-arriving sample filters with its own dt.
+    out_.q = filter_->filter(out_.q, sample.t);
+    m.applyMimic(out_.q);
+  }
   twin::forwardKinematics(m, out_.q, data_);
   std::vector<twin::LinkPairDistance> close;
   rig_->audit->check(data_, 0.0, close, &cache_);
@@ -163,6 +168,11 @@ const StreamTargets& StreamSession::step(const StreamSample& sample) {
   for (const auto& d : close)
     if (d.distance < 0) out_.collisions.push_back(d);
   return out_;
+}
+
+void StreamSession::setFilter(const std::optional<retarget::OneEuroOptions>& options) {
+  filter_.reset();
+  if (options) filter_.emplace(*options);
 }
 
 nlohmann::json StreamSession::jointNames() const {

@@ -28,6 +28,7 @@
 
 #include "retarget/arm_ik.h"
 #include "retarget/hand_map.h"
+#include "retarget/one_euro.h"
 #include "retarget/wrist_pose.h"
 #include "twin/collision_audit.h"
 #include "twin/kinematics.h"
@@ -77,6 +78,10 @@ class StreamSession {
   explicit StreamSession(std::shared_ptr<const StreamRig> rig);
   const StreamRig& rig() const { return *rig_; }
 
+  // Smooths every target (arm and hand coordinates) with a One-Euro filter
+  // before the collision check, or not (nullopt, the default).
+  void setFilter(const std::optional<retarget::OneEuroOptions>& options);
+
   // One sample to targets; sides without data hold their last targets.
   const StreamTargets& step(const StreamSample& sample);
   const StreamTargets& last() const { return out_; }
@@ -95,6 +100,7 @@ class StreamSession {
   twin::CollisionCache cache_;
   std::mt19937 rng_{1};
   double last_t_ = -1;
+  std::optional<retarget::OneEuroFilter> filter_;
   StreamTargets out_;
 };
 

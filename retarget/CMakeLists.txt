@@ -7,6 +7,7 @@ add_library(egotwin_retarget
   hand_skeleton.cc
   keypoint_angles.cc
   manus.cc
+  one_euro.cc
   wrist_pose.cc
   xr_frames.cc
 )

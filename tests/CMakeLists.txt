@@ -34,6 +34,7 @@ add_executable(egotwin_tests
   retarget/fingertip_retarget_test.cc
   retarget/hand_map_test.cc
   retarget/keypoint_angles_test.cc
+  retarget/one_euro_test.cc
   retarget/wrist_pose_test.cc
   retarget/xr_frames_test.cc
   render/camera_projection_test.cc

@@ -17,6 +17,7 @@
 
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
+#include "replay/stream_session.h"
 #endif
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
@@ -455,6 +456,35 @@ TEST_F(StreamTest, StreamNeedsTheTokenWhenConfigured) {
   json r;
   EXPECT_NE(client(s, "session", r), 0);
   EXPECT_EQ(client(s, "session", r, "tok-123"), 0) << r.dump();
+}
+
+// The live stream with a One-Euro filter on its targets: a glove that jumps
+// moves the filtered hand targets only part of the way at once, and they
+// settle on the unfiltered targets once the glove holds still.
+TEST(StreamSession, OneEuroFilterSmoothsTheTargets) {
+  const auto rig = replay::buildStreamRig("r1pro_tesollo", "");
+  replay::StreamSession plain(rig), smooth(rig);
+  smooth.setFilter(retarget::OneEuroOptions{1.0, 0.0, 1.0});
+  EXPECT_THROW(smooth.setFilter(retarget::OneEuroOptions{-1.0, 0.0, 1.0}), std::invalid_argument);
+  smooth.setFilter(retarget::OneEuroOptions{1.0, 0.0, 1.0});
+  replay::StreamSample sample;
+  std::array<double, 20> open{}, fist{};
+  for (int i = 4; i < 20; ++i) fist[i] = (i % 4 == 0) ? 0.0 : 60.0;  // flexions, no spreads
+  const int c = rig->maps[1]->coordinate(rig->maps[1]->outputs() - 1);  // a right-hand joint
+  double moved_plain = 0, moved_smooth = 0, start = 0;
+  for (int k = 0; k < 400; ++k) {
+    sample.t = 0.01 * k;
+    sample.glove[1] = k < 100 ? open : fist;
+    const double a = plain.step(sample).q[c], b = smooth.step(sample).q[c];
+    if (k == 99) start = a;
+    if (k == 100) {
+      moved_plain = a - start;
+      moved_smooth = b - start;
+    }
+    if (k == 399) EXPECT_NEAR(b, a, 1e-3) << "settled";
+  }
+  ASSERT_GT(std::abs(moved_plain), 0.1);
+  EXPECT_LT(std::abs(moved_smooth), 0.1 * std::abs(moved_plain));
 }
 
 }  // namespace

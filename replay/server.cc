@@ -165,7 +165,8 @@ struct Server::Impl {
   int handleHttp(mg_connection* conn);
   void send(mg_connection* conn, const Response& r);
 
-  std::shared_ptr<const StreamRig> rig(const std::string& robot, const std::string& mapping);
+  std::shared_ptr<const StreamRig> rig(const std::string& robot, const std::string& mapping,
+                                       const std::string& calibration);
   void streamMessage(StreamConnection& s, const std::string& text);
   void streamLoop(StreamConnection& s);
   static void sendText(StreamConnection& s, const json& j);
@@ -318,11 +319,19 @@ int Server::Impl::handleHttp(mg_connection* conn) {
   return 1;
 }
 
-std::shared_ptr<const StreamRig> Server::Impl::rig(const std::string& robot, const std::string& mapping) {
-  const std::string key = robot + "|" + mapping;
+// `calibration`: a name in assets/calibration ("" the shipped quest_r1pro).
+std::shared_ptr<const StreamRig> Server::Impl::rig(const std::string& robot, const std::string& mapping,
+                                                   const std::string& calibration) {
+  const std::string key = robot + "|" + mapping + "|" + calibration;
+  std::string file;
+  if (!calibration.empty()) {
+    file = findAssetsDir() + "/calibration/" + calibration + ".yaml";
+    if (!std::filesystem::exists(file))
+      throw std::invalid_argument("calibration: no '" + calibration + "' in the server's calibrations");
+  }
   std::lock_guard<std::mutex> lock(rigs_mutex);
   auto& r = rigs[key];
-  if (!r) r = buildStreamRig(robot, mapping);
+  if (!r) r = buildStreamRig(robot, mapping, file);
   return r;
 }
 
@@ -341,13 +350,14 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
     const std::string type = m["type"];
     if (type == "open") {
       if (s.session) throw std::invalid_argument("open: the stream is open already");
-      for (const char* f : {"robot", "mapping"})
+      for (const char* f : {"robot", "mapping", "calibration"})
         if (m.contains(f) && !m[f].is_string()) throw std::invalid_argument(std::string(f) + ": expected a string");
-      const std::string robot = m.value("robot", "r1pro_tesollo"), mapping = m.value("mapping", "");
-      for (const std::string& name : {robot, mapping})
+      const std::string robot = m.value("robot", "r1pro_tesollo"), mapping = m.value("mapping", ""),
+                        calibration = m.value("calibration", "");
+      for (const std::string& name : {robot, mapping, calibration})
         if (name.find('/') != std::string::npos || name.find("..") != std::string::npos)
-          throw std::invalid_argument("robot and mapping are preset names, not paths");
-      auto session = std::make_shared<StreamSession>(rig(robot, mapping));
+          throw std::invalid_argument("robot, mapping and calibration are preset names, not paths");
+      auto session = std::make_shared<StreamSession>(rig(robot, mapping, calibration));
       if (m.contains("filter")) {
         // {"min_cutoff": Hz, "beta": s/rad, "d_cutoff": Hz}, each optional.
         const auto& f = m["filter"];

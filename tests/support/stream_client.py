@@ -33,7 +33,8 @@ async def main(url, mode, token):
     async with websockets.connect(url, extra_headers=headers, open_timeout=30, max_size=2**22) as ws:
         # Only the watchdog mode wants to hear the watchdog; the others give it a minute.
         watchdog_ms = 300 if mode == "watchdog" else 60000
-        await ws.send(json.dumps({"type": "open", "robot": "r1pro_tesollo", "watchdog_ms": watchdog_ms}))
+        await ws.send(json.dumps({"type": "open", "robot": "r1pro_tesollo", "calibration": "quest_r1pro",
+                                  "watchdog_ms": watchdog_ms}))
         opened = json.loads(await asyncio.wait_for(ws.recv(), 60))
         out["opened"] = opened
         if opened.get("type") != "opened":

@@ -3,6 +3,8 @@
 #include <civetweb.h>
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -35,6 +37,7 @@ struct Request {
   std::string method;
   std::vector<std::string> params;  // the pattern's {} segments, then the * rest
   std::string body;
+  std::string content_type;  // the Content-Type header, "" when absent
 };
 
 struct Response {
@@ -66,6 +69,7 @@ const char* reason(int status) {
     case 409: return "Conflict";
     case 413: return "Payload Too Large";
     case 503: return "Service Unavailable";
+    case 507: return "Insufficient Storage";
     default: return status < 500 ? "Error" : "Internal Server Error";
   }
 }
@@ -232,9 +236,94 @@ Response Server::Impl::robots(const Request&) {
 
 Response Server::Impl::listJobs(const Request&) { return jsonResponse(200, {{"jobs", jobs->list()}}); }
 
+namespace {
+
+struct FormPart {
+  std::string name, filename, body;
+};
+
+// multipart/form-data (RFC 7578): the parts between the boundary lines, each
+// with its Content-Disposition name and filename. Throws RequestError 400.
+std::vector<FormPart> formParts(const std::string& content_type, const std::string& body) {
+  const auto b = content_type.find("boundary=");
+  if (b == std::string::npos) throw RequestError(400, "multipart/form-data without a boundary");
+  std::string boundary = content_type.substr(b + 9);
+  if (const auto end = boundary.find(';'); end != std::string::npos) boundary.resize(end);
+  if (boundary.size() >= 2 && boundary.front() == '"') boundary = boundary.substr(1, boundary.size() - 2);
+  if (boundary.empty()) throw RequestError(400, "multipart/form-data with an empty boundary");
+  const std::string delimiter = "--" + boundary;
+  std::vector<FormPart> parts;
+  std::size_t at = body.find(delimiter);
+  if (at == std::string::npos) throw RequestError(400, "multipart body without its boundary");
+  for (;;) {
+    at += delimiter.size();
+    if (body.compare(at, 2, "--") == 0) return parts;  // the closing delimiter
+    if (body.compare(at, 2, "\r\n") != 0) throw RequestError(400, "malformed multipart body");
+    at += 2;
+    const auto head_end = body.find("\r\n\r\n", at);
+    const auto next = body.find("\r\n" + delimiter, at);
+    if (head_end == std::string::npos || next == std::string::npos || head_end > next)
+      throw RequestError(400, "malformed multipart part");
+    const std::string head = body.substr(at, head_end - at);
+    FormPart part;
+    auto quoted = [&](const std::string& key) {
+      const auto k = head.find(key + "=\"");
+      if (k == std::string::npos) return std::string();
+      const auto v = k + key.size() + 2;
+      return head.substr(v, head.find('"', v) - v);
+    };
+    part.name = quoted("name");
+    part.filename = quoted("filename");
+    part.body = body.substr(head_end + 4, next - head_end - 4);
+    parts.push_back(std::move(part));
+    at = next + 2;
+  }
+}
+
+}  // namespace
+
+// A JSON job, or a multipart upload: a "job" part (the JSON without "log")
+// and a "log" file part, stored under <data-root>/uploads/<id>/ and named
+// there as the job's log.
 Response Server::Impl::submitJob(const Request& r) {
-  const json job = jobs->submit(parseBody(r.body));
-  return jsonResponse(201, job);
+  if (r.content_type.rfind("multipart/form-data", 0) != 0) return jsonResponse(201, jobs->submit(parseBody(r.body)));
+  const FormPart *spec = nullptr, *log = nullptr;
+  const auto parts = formParts(r.content_type, r.body);
+  for (const auto& p : parts) {
+    if (p.name == "job" && !spec) spec = &p;
+    else if (p.name == "log" && !log) log = &p;
+    else throw RequestError(400, "multipart part '" + p.name + "': expected one 'job' and one 'log'");
+  }
+  if (!spec || !log) throw RequestError(400, "a multipart upload needs a 'job' part (JSON) and a 'log' file part");
+  json request = parseBody(spec->body);
+  if (!request.is_object()) throw RequestError(400, "job: expected a JSON object");
+  if (request.contains("log") || request.contains("logs"))
+    throw RequestError(400, "job: the uploaded file is the log; leave out log and logs");
+  // Only a plain file name, with a log's extension, lands on disk.
+  const std::string& name = log->filename;
+  const bool plain = !name.empty() && name.size() <= 128 && name.front() != '.' &&
+                     std::all_of(name.begin(), name.end(), [](char c) {
+                       return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+                     });
+  const std::string ext = std::filesystem::path(name).extension().string();
+  if (!plain || (ext != ".jsonl" && ext != ".csv" && ext != ".hdf5" && ext != ".h5"))
+    throw RequestError(400, "log: upload a file named like NAME.jsonl, .csv or .hdf5 (letters, digits, . _ -)");
+  static std::atomic<unsigned> counter{0};
+  const std::string folder = "uploads/" + std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) +
+                             "-" + std::to_string(counter++);
+  const std::filesystem::path dir = std::filesystem::path(options.data_root.empty() ? "." : options.data_root) / folder;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path tmp = dir / ("." + name + ".partial");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << log->body;
+    if (ec || !out) throw RequestError(507, "cannot store the upload under the data root's uploads/");
+  }
+  std::filesystem::rename(tmp, dir / name, ec);
+  if (ec) throw RequestError(507, "cannot store the upload: " + ec.message());
+  request["log"] = folder + "/" + name;
+  return jsonResponse(201, jobs->submit(request));
 }
 
 Response Server::Impl::getJob(const Request& r) { return jsonResponse(200, jobs->get(r.params[0])); }
@@ -279,6 +368,7 @@ int Server::Impl::handleHttp(mg_connection* conn) {
   const mg_request_info* info = mg_get_request_info(conn);
   Request req;
   req.method = info->request_method ? info->request_method : "";
+  if (const char* type = mg_get_header(conn, "Content-Type")) req.content_type = type;
   // The raw (decoded, not normalised) path: '..' reaches the path checks.
   const std::string path = info->local_uri_raw ? info->local_uri_raw : (info->local_uri ? info->local_uri : "/");
   try {

@@ -196,6 +196,37 @@ TEST_F(ServerTest, JobLifecycleRunsTheCliReplay) {
   EXPECT_EQ(s.stop(SIGTERM), 0) << s.output();
 }
 
+// A multipart upload (curl -F): the log is stored under the data root's
+// uploads/ and replayed like a named one; malformed uploads are refused.
+TEST_F(ServerTest, UploadedLogsAreStoredAndReplayed) {
+  ServerProcess s(dir_.path(), serveArgs());
+  ASSERT_GT(s.port(), 0) << s.output();
+  const std::string log = (data_ / "logs/short.jsonl").string();
+  test::TempDir tmp;
+  const std::string spec = tmp.write("job.json", json({{"kind", "replay"}, {"options", {{"no_physics", true}}}}).dump());
+  const Reply up = curl(s.url("/v1/jobs"), "-F " + quote("job=<" + spec) + " -F " + quote("log=@" + log + ";filename=my_take.jsonl"));
+  ASSERT_EQ(up.status, 201) << up.body;
+  const json done = waitFinished(s, up.j()["id"]);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  EXPECT_EQ(curl(s.url("/v1/jobs/" + done["id"].get<std::string>() + "/artifacts/summary.json")).j()["frames"], 101);
+  // The stored copy is the uploaded file, byte for byte.
+  int stored = 0;
+  for (const auto& e : fs::recursive_directory_iterator(data_ / "uploads"))
+    if (e.is_regular_file()) {
+      ++stored;
+      EXPECT_EQ(e.path().filename(), "my_take.jsonl");
+      EXPECT_EQ(readFile(e.path()), readFile(log));
+    }
+  EXPECT_EQ(stored, 1);
+  // A file name with a path, a log named in the job part, or a missing part: 400.
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("job=<" + spec) + " -F " + quote("log=@" + log + ";filename=../x.jsonl")).status, 400);
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("job=<" + spec) + " -F " + quote("log=@" + log + ";filename=x.exe")).status, 400);
+  const std::string named = tmp.write("named.json", json({{"kind", "replay"}, {"log", "logs/short.jsonl"}}).dump());
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("job=<" + named) + " -F " + quote("log=@" + log)).status, 400);
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("log=@" + log)).status, 400);
+  EXPECT_EQ(s.stop(SIGTERM), 0) << s.output();
+}
+
 TEST_F(ServerTest, CancelsQueuedAndRunningJobs) {
   std::string out;
   ASSERT_EQ(test::run(quote(test::egotwinBinary()) + " synth-log --duration 30 --out " +

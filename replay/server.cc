@@ -23,6 +23,12 @@
 #include "replay/assets.h"
 #include "replay/jobs.h"
 #include "replay/stream_session.h"
+#if EGOTWIN_HAVE_EGL
+#include <opencv2/imgcodecs.hpp>
+
+#include "render/egl_context.h"
+#include "replay/render_job.h"
+#endif
 #include "twin/robot_config.h"
 
 namespace egotwin::replay {
@@ -132,6 +138,10 @@ struct StreamConnection {
   bool closed = false;
   std::shared_ptr<StreamSession> session;
   double watchdog_s = 0.25;
+  // Rendered frames: every frame_every-th answer (0: none), these cameras.
+  int frame_every = 0;
+  std::vector<std::string> frame_cameras;
+  int jpeg_quality = 80;
   std::thread worker;
 };
 
@@ -173,6 +183,7 @@ struct Server::Impl {
                                        const std::string& calibration);
   void streamMessage(StreamConnection& s, const std::string& text);
   void streamLoop(StreamConnection& s);
+  void sendFrames(StreamConnection& s, const StreamTargets& t);
   static void sendText(StreamConnection& s, const json& j);
 };
 
@@ -468,10 +479,44 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
           throw std::invalid_argument("watchdog_ms: expected a positive number");
         watchdog = m["watchdog_ms"].get<double>() / 1000;
       }
+      int frame_every = 0, quality = 80;
+      std::vector<std::string> frame_cameras;
+      if (m.contains("frames")) {
+        // {"every": N answers, "cameras": [names], "quality": JPEG 1-100}
+        const auto& f = m["frames"];
+        if (!f.is_object() || !f.contains("every") || !f["every"].is_number_integer() || f["every"].get<int>() < 1)
+          throw std::invalid_argument("frames: expected {\"every\": N >= 1, \"cameras\": [...], \"quality\": 1-100}");
+        frame_every = f["every"].get<int>();
+        if (f.contains("cameras")) {
+          if (!f["cameras"].is_array()) throw std::invalid_argument("frames.cameras: expected a list of camera names");
+          for (const auto& c : f["cameras"]) {
+            if (!c.is_string()) throw std::invalid_argument("frames.cameras: expected a list of camera names");
+            frame_cameras.push_back(c.get<std::string>());
+          }
+        }
+        if (f.contains("quality")) {
+          if (!f["quality"].is_number_integer() || f["quality"].get<int>() < 1 || f["quality"].get<int>() > 100)
+            throw std::invalid_argument("frames.quality: expected an integer 1-100");
+          quality = f["quality"].get<int>();
+        }
+        std::string valid;
+        for (const auto& c : session->rig().model->cameras) valid += (valid.empty() ? "" : ", ") + c.name;
+        for (const auto& name : frame_cameras) {
+          const auto& cams = session->rig().model->cameras;
+          if (std::none_of(cams.begin(), cams.end(), [&](const twin::CameraDesc& c) { return c.name == name; }))
+            throw std::invalid_argument("frames.cameras: no camera '" + name + "'; the robot's: " + valid);
+        }
+#if !EGOTWIN_HAVE_EGL
+        throw std::invalid_argument("frames: this server was built without EGL");
+#endif
+      }
       {
         std::lock_guard<std::mutex> lock(s.m);
         s.session = session;
         s.watchdog_s = watchdog;
+        s.frame_every = frame_every;
+        s.frame_cameras = frame_cameras;
+        s.jpeg_quality = quality;
       }
       sendText(s, {{"type", "opened"},
                    {"robot", session->rig().model->name},
@@ -493,6 +538,79 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
   } catch (const std::exception& e) {
     sendText(s, {{"type", "error"}, {"error", e.what()}});
   }
+}
+
+namespace {
+
+std::string base64(const std::vector<unsigned char>& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned v = (bytes[i] << 16) | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) |
+                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+}  // namespace
+
+// The targets drawn from the robot's cameras (no scene, skeletons on), each
+// as {"type": "frame", "t", "camera", "width", "height", "jpeg": base64}.
+// The renderer and its EGL context live on the stream's own thread, made at
+// its first frame; rendering holds that stream's answers back meanwhile
+// (samples arriving then are dropped and counted, as ever).
+void Server::Impl::sendFrames(StreamConnection& s, const StreamTargets& t) {
+#if EGOTWIN_HAVE_EGL
+  struct Frames {
+    std::unique_ptr<render::EglContext> context;
+    std::unique_ptr<FrameRenderer> renderer;
+    std::string failed;
+  };
+  thread_local std::map<const StreamConnection*, Frames> per_stream;
+  Frames& f = per_stream[&s];
+  if (!f.failed.empty()) return;
+  try {
+    if (!f.renderer) {
+      std::string why;
+      if (!render::eglAvailable(&why)) throw std::runtime_error("EGL unavailable: " + why);
+      f.context = std::make_unique<render::EglContext>();
+      FrameRenderOptions o;
+      o.cameras = s.frame_cameras;
+      o.passes.depth = o.passes.segmentation = false;
+      f.renderer = std::make_unique<FrameRenderer>(s.session->rig().model, *f.context, nullptr, o);
+    }
+    f.context->makeCurrent();
+    ReplayFrame frame;
+    frame.index = s.answered;
+    frame.t = t.t;
+    frame.q_target = frame.q_achieved = t.q;
+    TimelineFrame input;
+    RenderedViews views;
+    f.renderer->render(frame, input, views);
+    const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, s.jpeg_quality};
+    for (std::size_t c = 0; c < views.robot.size(); ++c) {
+      std::vector<unsigned char> jpeg;
+      cv::imencode(".jpg", render::toMat(views.robot[c].color), jpeg, params);
+      sendText(s, {{"type", "frame"},
+                   {"t", t.t},
+                   {"camera", f.renderer->cameras()[c]->name},
+                   {"width", views.robot[c].color.width},
+                   {"height", views.robot[c].color.height},
+                   {"jpeg", base64(jpeg)}});
+    }
+  } catch (const std::exception& e) {
+    f.failed = e.what();
+    sendText(s, {{"type", "error"}, {"error", std::string("frames: ") + e.what() + "; no more frames on this stream"}});
+  }
+#else
+  (void)s;
+  (void)t;
+#endif
 }
 
 void Server::Impl::streamLoop(StreamConnection& s) {
@@ -564,6 +682,7 @@ void Server::Impl::streamLoop(StreamConnection& s) {
     const double latency = std::chrono::duration<double>(Clock::now() - received).count();
     out["latency_ms"] = latency * 1000;
     sendText(s, out);
+    if (s.frame_every > 0 && s.answered % static_cast<std::size_t>(s.frame_every) == 0) sendFrames(s, t);
     samples_answered += 1;
     samples_dropped += dropped;
     for (double expected = latency_sum_s.load(); !latency_sum_s.compare_exchange_weak(expected, expected + latency);) {

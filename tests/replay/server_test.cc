@@ -454,6 +454,27 @@ TEST_F(StreamTest, AnswersEverySampleInOrder) {
   EXPECT_NE(metrics.body.find("egotwin_stream_samples_answered_total 20"), std::string::npos) << metrics.body;
 }
 
+// Rendered frames on the stream, at a lower rate than the targets: the
+// ego camera every 5 answers, as JPEG.
+TEST_F(StreamTest, SendsRenderedFramesEveryNAnswers) {
+  std::string why;
+  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  ServerProcess s(dir_.path(), serveArgs());
+  ASSERT_GT(s.port(), 0) << s.output();
+  json r;
+  ASSERT_EQ(client(s, "frames", r), 0) << r.dump();
+  EXPECT_EQ(r["answers"], 20);
+  EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
+  ASSERT_EQ(r["frames"].size(), 4u) << r["frames"].dump();  // after answers 1, 6, 11 and 16
+  for (const auto& f : r["frames"]) {
+    EXPECT_EQ(f["camera"], "ego");
+    EXPECT_EQ(f["width"], 1280);
+    EXPECT_EQ(f["height"], 720);
+    EXPECT_EQ(f["soi"], "ffd8") << "a JPEG starts with SOI";
+    EXPECT_EQ(f["eoi"], "ffd9") << "and ends with EOI";
+  }
+}
+
 TEST_F(StreamTest, KeepsTheNewestSampleAndCountsTheDropped) {
   ServerProcess s(dir_.path(), serveArgs());
   ASSERT_GT(s.port(), 0) << s.output();

@@ -4,9 +4,12 @@ usage: stream_client.py URL MODE [TOKEN]
   session   open, then 20 samples, each answered before the next is sent
   burst     open, then 200 samples at once; every one answered or dropped
   watchdog  open, 5 samples, silence until the watchdog speaks, 1 more
+  frames    open asking for ego frames every 5 answers, 20 samples, each
+            answered before the next is sent; the frames' JPEG headers
 Prints one JSON object with what it saw; exits 1 on a protocol error.
 """
 import asyncio
+import base64
 import json
 import math
 import sys
@@ -33,8 +36,11 @@ async def main(url, mode, token):
     async with websockets.connect(url, extra_headers=headers, open_timeout=30, max_size=2**22) as ws:
         # Only the watchdog mode wants to hear the watchdog; the others give it a minute.
         watchdog_ms = 300 if mode == "watchdog" else 60000
-        await ws.send(json.dumps({"type": "open", "robot": "r1pro_tesollo", "calibration": "quest_r1pro",
-                                  "watchdog_ms": watchdog_ms}))
+        opening = {"type": "open", "robot": "r1pro_tesollo", "calibration": "quest_r1pro",
+                   "watchdog_ms": watchdog_ms}
+        if mode == "frames":
+            opening["frames"] = {"every": 5, "cameras": ["ego"], "quality": 70}
+        await ws.send(json.dumps(opening))
         opened = json.loads(await asyncio.wait_for(ws.recv(), 60))
         out["opened"] = opened
         if opened.get("type") != "opened":
@@ -50,6 +56,32 @@ async def main(url, mode, token):
                 out["last"] = m
             await ws.send("{not json")
             out["bad"] = json.loads(await asyncio.wait_for(ws.recv(), 30))
+        elif mode == "frames":
+            out["frames"] = []
+            for i in range(20):
+                await ws.send(json.dumps(sample(0.01 * i, i)))
+                while True:  # a frame may come after its targets
+                    m = json.loads(await asyncio.wait_for(ws.recv(), 60))
+                    if m.get("type") == "targets":
+                        out["answers"] += 1
+                        break
+                    if m.get("type") == "frame":
+                        jpeg = base64.b64decode(m["jpeg"])
+                        out["frames"].append({"t": m["t"], "camera": m["camera"], "width": m["width"],
+                                              "height": m["height"], "soi": jpeg[:2].hex(), "eoi": jpeg[-2:].hex(),
+                                              "bytes": len(jpeg)})
+                    elif m.get("type") == "error":
+                        out["errors"].append(m["error"])
+            # The last frame may trail the last targets.
+            try:
+                while True:
+                    m = json.loads(await asyncio.wait_for(ws.recv(), 3))
+                    if m.get("type") == "frame":
+                        out["frames"].append({"t": m["t"], "camera": m["camera"], "width": m["width"],
+                                              "height": m["height"], "soi": base64.b64decode(m["jpeg"])[:2].hex(),
+                                              "eoi": base64.b64decode(m["jpeg"])[-2:].hex(), "bytes": 0})
+            except asyncio.TimeoutError:
+                pass
         elif mode == "burst":
             n = 200
             for i in range(n):

@@ -164,6 +164,12 @@ std::string encodeLevels(const std::vector<std::uint8_t>& levels) {
   return out + runs;
 }
 
+// How many LIST levels wrap the column's values: 0 flat, 1 a list, 2 a matrix.
+int listDepth(const ParquetColumn& c) {
+  if (c.type != ParquetType::kFloat32List) return 0;
+  return c.matrix_rows > 0 ? 2 : 1;
+}
+
 std::int32_t physicalType(ParquetType type) {
   switch (type) {
     case ParquetType::kInt64: return kTypeInt64;
@@ -582,8 +588,7 @@ void ParquetWriter::close() {
   t.beginStruct();
   t.i32Field(1, 1);  // format version 1: data pages v1, as parquet-mr writes
   std::size_t schema_elements = 1;
-  for (const auto& c : schema_.columns())
-    schema_elements += c.type != ParquetType::kFloat32List ? 1 : c.matrix_rows > 0 ? 5 : 3;
+  for (const auto& c : schema_.columns()) schema_elements += 1 + 2 * listDepth(c);
   t.listField(2, CompactWriter::kStruct, schema_elements);
   t.beginStruct();  // the root
   t.binaryField(4, "schema");
@@ -591,25 +596,12 @@ void ParquetWriter::close() {
   t.endStruct();
   for (const auto& c : schema_.columns()) {
     t.beginStruct();
-    if (c.type == ParquetType::kFloat32List) {
-      t.i32Field(3, kRequired);
-      t.binaryField(4, c.name);
-      t.i32Field(5, 1);
-      t.i32Field(6, kConvertedList);
-      t.structField(10);
-      t.structField(kLogicalList);
-      t.endStruct();
-      t.endStruct();
-      t.endStruct();
-      t.beginStruct();
-      t.i32Field(3, kRepeated);
-      t.binaryField(4, "list");
-      t.i32Field(5, 1);
-      t.endStruct();
-      if (c.matrix_rows > 0) {  // the inner LIST, the outer one's element
-        t.beginStruct();
+    if (listDepth(c) > 0) {
+      // Per level `required group <name> (LIST) { repeated group list { ... } }`;
+      // an inner level's group is its outer level's element.
+      for (int level = 0; level < listDepth(c); ++level) {
         t.i32Field(3, kRequired);
-        t.binaryField(4, "element");
+        t.binaryField(4, level == 0 ? c.name : "element");
         t.i32Field(5, 1);
         t.i32Field(6, kConvertedList);
         t.structField(10);
@@ -622,8 +614,8 @@ void ParquetWriter::close() {
         t.binaryField(4, "list");
         t.i32Field(5, 1);
         t.endStruct();
+        t.beginStruct();
       }
-      t.beginStruct();
       t.i32Field(1, kTypeFloat);
       t.i32Field(3, kRequired);
       t.binaryField(4, "element");
@@ -658,14 +650,10 @@ void ParquetWriter::close() {
       t.listField(2, CompactWriter::kI32, list ? 2 : 1);
       t.i32Element(kEncodingPlain);
       if (list) t.i32Element(kEncodingRle);
-      const bool matrix = list && column.matrix_rows > 0;
-      t.listField(3, CompactWriter::kBinary, matrix ? 5 : list ? 3 : 1);
+      const int depth = listDepth(column);
+      t.listField(3, CompactWriter::kBinary, 1 + 2 * depth);
       t.binaryElement(column.name);
-      if (matrix) {
-        t.binaryElement("list");
-        t.binaryElement("element");
-      }
-      if (list) {
+      for (int level = 0; level < depth; ++level) {
         t.binaryElement("list");
         t.binaryElement("element");
       }

@@ -96,6 +96,17 @@ const std::array<Vec3, 14>& seedDirections() {
   return d;
 }
 
+// Each seed direction's farthest vertex: where support searches start.
+void setSeeds(Hull& h) {
+  const auto& dirs = seedDirections();
+  for (int k = 0; k < 14; ++k) {
+    int best = 0;
+    for (int i = 1; i < static_cast<int>(h.v.size()); ++i)
+      if (h.v[i].dot(dirs[k]) > h.v[best].dot(dirs[k])) best = i;
+    h.seed[k] = best;
+  }
+}
+
 Hull makeHull(const std::vector<Vec3>& points) {
   Hull h;
   btConvexHullComputer hc;
@@ -118,13 +129,7 @@ Hull makeHull(const std::vector<Vec3>& points) {
       }
     }
   }
-  const auto& dirs = seedDirections();
-  for (int k = 0; k < 14; ++k) {
-    int best = 0;
-    for (int i = 1; i < static_cast<int>(h.v.size()); ++i)
-      if (h.v[i].dot(dirs[k]) > h.v[best].dot(dirs[k])) best = i;
-    h.seed[k] = best;
-  }
+  setSeeds(h);
   return h;
 }
 
@@ -141,13 +146,7 @@ Hull hullFromFaces(const std::vector<Vec3>& vertices, const std::vector<std::arr
       for (int j : {t[(k + 1) % 3], t[(k + 2) % 3]})
         if (std::find(adj.begin(), adj.end(), j) == adj.end()) adj.push_back(j);
     }
-  const auto& dirs = seedDirections();
-  for (int k = 0; k < 14; ++k) {
-    int best = 0;
-    for (int i = 1; i < static_cast<int>(h.v.size()); ++i)
-      if (h.v[i].dot(dirs[k]) > h.v[best].dot(dirs[k])) best = i;
-    h.seed[k] = best;
-  }
+  setSeeds(h);
   return h;
 }
 

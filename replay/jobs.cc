@@ -107,6 +107,13 @@ void readReplayOptions(OptionReader& r, ReplayCommand& c) {
   r.read("no_physics", c.no_physics);
 }
 
+// The replay's and the audit's shared options, as their command lines check them.
+void checkHandsAndRate(const std::string& hands, double rate) {
+  if (hands != "left" && hands != "right" && hands != "both")
+    throw RequestError(400, "options.hands: left, right or both");
+  if (!(rate > 0 && rate <= 1000)) throw RequestError(400, "options.rate: expected 0 < rate <= 1000 (Hz)");
+}
+
 JobCommand replayJob(const JobSpec& s) {
   ReplayCommand c;
   c.log.log = s.logs.at(0);
@@ -118,9 +125,7 @@ JobCommand replayJob(const JobSpec& s) {
   r.read("solver_iterations", c.solver_iterations);
   r.read("no_limit_rows", c.no_limit_rows);
   r.finish();
-  if (c.hands != "left" && c.hands != "right" && c.hands != "both")
-    throw RequestError(400, "options.hands: left, right or both");
-  if (!(c.rate > 0 && c.rate <= 1000)) throw RequestError(400, "options.rate: expected 0 < rate <= 1000 (Hz)");
+  checkHandsAndRate(c.hands, c.rate);
   return [c](const std::string& out, const CommandHooks& h) mutable {
     c.out = out;
     return runReplayCommand(c, h);
@@ -136,9 +141,7 @@ JobCommand auditJob(const JobSpec& s) {
   r.read("hands", c.hands);
   r.read("rate", c.rate);
   r.finish();
-  if (c.hands != "left" && c.hands != "right" && c.hands != "both")
-    throw RequestError(400, "options.hands: left, right or both");
-  if (!(c.rate > 0 && c.rate <= 1000)) throw RequestError(400, "options.rate: expected 0 < rate <= 1000 (Hz)");
+  checkHandsAndRate(c.hands, c.rate);
   return [c](const std::string& out, const CommandHooks& h) mutable {
     c.out = out;
     return runAuditCommand(c, h);

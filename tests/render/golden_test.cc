@@ -13,17 +13,13 @@
 #include <filesystem>
 
 #include "render/renderer.h"
+#include "tests/support/egl_support.h"
 #include "tests/support/test_support.h"
 
 namespace egotwin::render {
 namespace {
 
 namespace fs = std::filesystem;
-
-const EglContext& context() {
-  static EglContext c;
-  return c;
-}
 
 fs::path goldenDir() { return fs::path(test::assetsDir()).parent_path() / "tests" / "render" / "golden"; }
 
@@ -96,11 +92,10 @@ Difference compare(const cv::Mat& a, const cv::Mat& b) {
 class Golden : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Golden, EmbeddedModelInThreePosesMatchesItsPicture) {
-  std::string why;
-  if (!eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  EGOTWIN_REQUIRE_EGL();
   const auto model = test::preset(GetParam());
   twin::KinematicsData data(*model);
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   const bool update = std::getenv("EGOTWIN_UPDATE_GOLDEN") != nullptr;
   const Eigen::Isometry3d X_WC = lookAt({1.6, -0.9, 1.5}, {0.1, 0, 1.05});
   cv::Mat previous;

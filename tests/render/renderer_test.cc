@@ -12,21 +12,12 @@
 #include <random>
 
 #include "render/camera_projection.h"
+#include "tests/support/egl_support.h"
 #include "tests/support/test_support.h"
 
 namespace egotwin::render {
 namespace {
 
-#define REQUIRE_EGL()                                                    \
-  do {                                                                   \
-    std::string why;                                                     \
-    if (!eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why; \
-  } while (0)
-
-const EglContext& context() {
-  static EglContext c;
-  return c;
-}
 
 twin::CameraDesc egoCamera() {
   twin::CameraDesc c;
@@ -132,7 +123,7 @@ void checkMarkers(const twin::CameraDesc& camera, const std::vector<cv::Point3d>
     disc.X_WI = X_WC * facing(p, axis);
     scene.add(disc);
   }
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   const RenderedFrame frame = renderer.render(scene, camera, X_WC);
   const int W = camera.width;
   double worst = 0;
@@ -165,7 +156,7 @@ void checkMarkers(const twin::CameraDesc& camera, const std::vector<cv::Point3d>
 }
 
 TEST(Renderer, PinholeMarkersLandWhereOpenCvProjects) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto camera = egoCamera();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> depth(0.5, 3.0), jitter(-10, 10);
@@ -181,7 +172,7 @@ TEST(Renderer, PinholeMarkersLandWhereOpenCvProjects) {
 }
 
 TEST(Renderer, DistortedPinholeMarkersLandWhereOpenCvProjects) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto camera = distortedPinhole();
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> depth(0.5, 3.0), jitter(-8, 8);
@@ -216,7 +207,7 @@ std::vector<cv::Point3d> fisheyePoints(int seed) {
 }
 
 TEST(Renderer, FisheyeMarkersLandWhereOpenCvProjects) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   checkMarkers(wristFisheye(), fisheyePoints(21));
   auto distorted = wristFisheye({0.03, -0.008, 0.002, -0.0003});
   distorted.name = "distorted_fisheye";
@@ -237,14 +228,14 @@ SceneItem wall(const Eigen::Vector3d& p0, const Eigen::Vector3d& n, const Eigen:
 }
 
 TEST(Renderer, PinholeDepthIsAlongTheOpticalAxis) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto camera = egoCamera();
   const Eigen::Isometry3d X_WC = someCameraPose();
   const Eigen::Vector3d p0(0.05, -0.03, 1.0), n = Eigen::Vector3d(0.3, -0.2, -1).normalized();
   Scene scene;
   scene.addSegment("wall");
   scene.add(wall(p0, n, X_WC));
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   const auto frame = renderer.render(scene, camera, X_WC);
   EXPECT_EQ(frame.depth.convention, DepthConvention::kOpticalAxis);
   double worst = 0;
@@ -267,10 +258,10 @@ TEST(Renderer, PinholeDepthIsAlongTheOpticalAxis) {
 }
 
 TEST(Renderer, FisheyeDepthIsAlongTheRay) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto camera = wristFisheye({0.03, -0.008, 0.002, -0.0003});
   const Eigen::Isometry3d X_WC = someCameraPose();
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   // A wall straight ahead and one 65 degrees to the side (on a side face).
   for (double side : {0.0, 65.0}) {
     const double a = side * M_PI / 180;
@@ -314,7 +305,7 @@ TEST(Renderer, FisheyeDepthIsAlongTheRay) {
 }
 
 TEST(Renderer, SegmentIdsNameTheItemsHit) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto camera = egoCamera();
   const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   Scene scene;
@@ -337,7 +328,7 @@ TEST(Renderer, SegmentIdsNameTheItemsHit) {
   hidden.segment = scene.addSegment("hidden");
   hidden.X_WI.translation() = Eigen::Vector3d(0, 0, 4);
   scene.add(hidden);
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   const auto frame = renderer.render(scene, camera, X_WC);
   for (int i = 0; i < 3; ++i) {
     const auto uv = project(camera, centres[i]);
@@ -359,12 +350,12 @@ TEST(Renderer, SegmentIdsNameTheItemsHit) {
 }
 
 TEST(Renderer, RobotSceneUploadsEachMeshOnce) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const auto model = test::preset("r1pro_tesollo");
   twin::KinematicsData data(*model);
   forwardKinematics(*model, model->neutralConfiguration(), data);
   Scene scene = robotScene(*model, data);
-  Renderer renderer(context());
+  Renderer renderer(test::sharedEglContext());
   const int ego = 0;
   ASSERT_EQ(model->cameras[ego].name, "ego");
   const auto first = renderer.render(scene, model->cameras[ego], cameraPose(*model, data, ego));

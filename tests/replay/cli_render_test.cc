@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "render/egl_context.h"
+#include "tests/support/egl_support.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
@@ -23,8 +23,7 @@ namespace fs = std::filesystem;
 std::string egotwin(const std::string& args) { return "'" + test::egotwinBinary() + "' " + args; }
 
 TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
-  std::string why;
-  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  EGOTWIN_REQUIRE_EGL();
   test::TempDir dir;
   std::string out;
   const fs::path o = dir.path() / "render";
@@ -93,8 +92,7 @@ TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
 // ego view is the video's frame for the time, warped from the video's
 // intrinsics to the ego camera's, not the rendered hand model.
 TEST(CliRender, TheHumanViewIsTheLogsOwnVideoWhereItHasOne) {
-  std::string why;
-  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  EGOTWIN_REQUIRE_EGL();
   test::TempDir dir;
   std::string out;
   const fs::path log = dir.path() / "demo.jsonl", video = dir.path() / "demo.mp4";
@@ -142,8 +140,7 @@ TEST(CliRender, TheHumanViewIsTheLogsOwnVideoWhereItHasOne) {
 }
 
 TEST(CliRender, UnknownCamerasAndScenesAreNamed) {
-  std::string why;
-  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  EGOTWIN_REQUIRE_EGL();
   test::TempDir dir;
   std::string out;
   const std::string log = test::assetsDir() + "/logs/synthetic_hand_exercise.jsonl";

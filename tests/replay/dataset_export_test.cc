@@ -24,6 +24,7 @@
 #include "replay/synthetic_operator.h"
 #include "retarget/hand_map.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/egl_support.h"
 #include "tests/support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -31,12 +32,6 @@ using nlohmann::json;
 
 namespace egotwin::replay {
 namespace {
-
-#define REQUIRE_EGL()                                                                \
-  do {                                                                               \
-    std::string why;                                                                 \
-    if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;     \
-  } while (0)
 
 std::string quote(const std::string& s) {
   std::string q = "'";
@@ -215,7 +210,7 @@ TEST(DatasetFrames, NearestReplayFrameToEachOutputTime) {
 }
 
 TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const Fixture fx(2.0);
   const Timeline timeline(fx.log, 100);
   const std::vector<ReplayFrame> reference = fx.frames(timeline);
@@ -344,7 +339,7 @@ TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
 }
 
 TEST(DatasetExport, AlohaEpisodesReadBackWithH5py) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   std::string out_text;
   if (test::run("/usr/bin/python3 -c 'import h5py'", out_text) != 0)
     GTEST_SKIP() << "h5py not found: install python3-h5py (for /usr/bin/python3)";
@@ -429,7 +424,7 @@ json.dump(out, open(sys.argv[-1], 'w'))
 }
 
 TEST(DatasetExport, KilledExportResumesToTheSameDataset) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   std::string out;
   test::TempDir dir;
   std::vector<std::string> logs;
@@ -491,7 +486,7 @@ TEST(DatasetExport, KilledExportResumesToTheSameDataset) {
 }
 
 TEST(DatasetExport, RefusesAFolderHoldingAnotherExport) {
-  REQUIRE_EGL();
+  EGOTWIN_REQUIRE_EGL();
   const Fixture fx(0.5);
   test::TempDir dir;
   const render::EglContext context;

@@ -15,9 +15,9 @@
 #include <sstream>
 #include <thread>
 
-#if EGOTWIN_HAVE_EGL
-#include "render/egl_context.h"
 #include "replay/stream_session.h"
+#if EGOTWIN_HAVE_EGL
+#include "tests/support/egl_support.h"
 #endif
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
@@ -303,8 +303,7 @@ TEST_F(ServerTest, RestartListsFinishedJobsAndQueuesUnfinishedOnes) {
 
 #if EGOTWIN_HAVE_EGL
 TEST_F(ServerTest, RenderJobWritesTheCameraImages) {
-  std::string why;
-  if (!render::eglAvailable(&why)) GTEST_SKIP() << "no EGL: " << why;
+  EGOTWIN_REQUIRE_EGL();
   ServerProcess s(dir_.path(), serveArgs("--workers 1"));
   ASSERT_GT(s.port(), 0) << s.output();
   const Reply r = postJob(s, {{"kind", "render"},
@@ -454,11 +453,11 @@ TEST_F(StreamTest, AnswersEverySampleInOrder) {
   EXPECT_NE(metrics.body.find("egotwin_stream_samples_answered_total 20"), std::string::npos) << metrics.body;
 }
 
+#if EGOTWIN_HAVE_EGL
 // Rendered frames on the stream, at a lower rate than the targets: the
 // ego camera every 5 answers, as JPEG.
 TEST_F(StreamTest, SendsRenderedFramesEveryNAnswers) {
-  std::string why;
-  if (!render::eglAvailable(&why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  EGOTWIN_REQUIRE_EGL();
   ServerProcess s(dir_.path(), serveArgs());
   ASSERT_GT(s.port(), 0) << s.output();
   json r;
@@ -474,6 +473,7 @@ TEST_F(StreamTest, SendsRenderedFramesEveryNAnswers) {
     EXPECT_EQ(f["eoi"], "ffd9") << "and ends with EOI";
   }
 }
+#endif
 
 TEST_F(StreamTest, KeepsTheNewestSampleAndCountsTheDropped) {
   ServerProcess s(dir_.path(), serveArgs());

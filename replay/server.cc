@@ -334,7 +334,12 @@ Response Server::Impl::submitJob(const Request& r) {
   std::filesystem::rename(tmp, dir / name, ec);
   if (ec) throw RequestError(507, "cannot store the upload: " + ec.message());
   request["log"] = folder + "/" + name;
-  return jsonResponse(201, jobs->submit(request));
+  try {
+    return jsonResponse(201, jobs->submit(request));
+  } catch (...) {
+    std::filesystem::remove_all(dir, ec);  // a refused job keeps no upload
+    throw;
+  }
 }
 
 Response Server::Impl::getJob(const Request& r) { return jsonResponse(200, jobs->get(r.params[0])); }

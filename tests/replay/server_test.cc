@@ -224,6 +224,12 @@ TEST_F(ServerTest, UploadedLogsAreStoredAndReplayed) {
   const std::string named = tmp.write("named.json", json({{"kind", "replay"}, {"log", "logs/short.jsonl"}}).dump());
   EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("job=<" + named) + " -F " + quote("log=@" + log)).status, 400);
   EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("log=@" + log)).status, 400);
+  // A job refused after its upload was stored (an unknown kind) leaves nothing behind.
+  const std::string unknown = tmp.write("unknown.json", json({{"kind", "dance"}}).dump());
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-F " + quote("job=<" + unknown) + " -F " + quote("log=@" + log)).status, 400);
+  int left = 0;
+  for (const auto& e : fs::recursive_directory_iterator(data_ / "uploads")) left += e.is_regular_file();
+  EXPECT_EQ(left, 1) << "only the accepted job's upload";
   EXPECT_EQ(s.stop(SIGTERM), 0) << s.output();
 }
 
@@ -533,7 +539,9 @@ TEST(StreamSession, OneEuroFilterSmoothsTheTargets) {
       moved_plain = a - start;
       moved_smooth = b - start;
     }
-    if (k == 399) EXPECT_NEAR(b, a, 1e-3) << "settled";
+    if (k == 399) {
+      EXPECT_NEAR(b, a, 1e-3) << "settled";
+    }
   }
   ASSERT_GT(std::abs(moved_plain), 0.1);
   EXPECT_LT(std::abs(moved_smooth), 0.1 * std::abs(moved_plain));

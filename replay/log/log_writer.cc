@@ -118,18 +118,7 @@ class LineWriter {
 };
 
 std::vector<std::pair<std::string, std::string>> metaPairs(const LogMetadata& m) {
-  std::vector<std::pair<std::string, std::string>> kv = {
-      {"operator", m.operator_name},
-      {"robot", m.robot},
-      {"hand", m.hand},
-      {"source", m.source},
-      {"glove_scheme", retarget::toString(m.glove_scheme)},
-      {"angle_units", m.angle_units},
-      {"length_units", m.length_units},
-      {"xr_convention", m.xr_convention},
-      {"keypoint_frame", m.keypoint_frame},
-      {"synthetic", m.synthetic ? "true" : "false"},
-  };
+  std::vector<std::pair<std::string, std::string>> kv = standardMetadata(m);
   for (const auto& [k, v] : m.extra) {
     if (isMetaKey(k) || k == "type" || k == "task")
       throw std::invalid_argument("cannot write metadata: extra key '" + k + "' is a reserved key");
@@ -235,6 +224,21 @@ std::string formatLog(const TeleopLog& log, LogEncoding encoding) {
 
 void writeLog(const TeleopLog& log, const std::string& path) {
   twin::writeFileAtomically(path, formatLog(log, logEncodingOf(path)));
+}
+
+std::vector<std::pair<std::string, std::string>> standardMetadata(const LogMetadata& m) {
+  return {
+      {"operator", m.operator_name},
+      {"robot", m.robot},
+      {"hand", m.hand},
+      {"source", m.source},
+      {"glove_scheme", retarget::toString(m.glove_scheme)},
+      {"angle_units", m.angle_units},
+      {"length_units", m.length_units},
+      {"xr_convention", m.xr_convention},
+      {"keypoint_frame", m.keypoint_frame},
+      {"synthetic", m.synthetic ? "true" : "false"},
+  };
 }
 
 }  // namespace egotwin::replay

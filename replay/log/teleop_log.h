@@ -15,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "retarget/manus.h"
@@ -63,6 +64,10 @@ struct LogMetadata {
   bool synthetic = false;
   std::map<std::string, std::string> extra;  // any other key, kept as text
 };
+
+// The standard keys as the native formats name and write them, in their
+// order, values as text (`extra` not included).
+std::vector<std::pair<std::string, std::string>> standardMetadata(const LogMetadata& m);
 
 struct TeleopLog {
   std::string file;  // where it was read from ("" when built in memory)

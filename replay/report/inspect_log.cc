@@ -17,16 +17,8 @@ namespace {
 // The standard keys as the native formats name them, then every other one
 // but the stated assumptions (reported on their own).
 json metadataOf(const LogMetadata& m) {
-  json j = {{"operator", m.operator_name},
-            {"robot", m.robot},
-            {"hand", m.hand},
-            {"source", m.source},
-            {"glove_scheme", retarget::toString(m.glove_scheme)},
-            {"angle_units", m.angle_units},
-            {"length_units", m.length_units},
-            {"xr_convention", m.xr_convention},
-            {"keypoint_frame", m.keypoint_frame},
-            {"synthetic", m.synthetic ? "true" : "false"}};
+  json j = json::object();
+  for (const auto& [k, v] : standardMetadata(m)) j[k] = v;
   for (const auto& [k, v] : m.extra)
     if (k.rfind(kAssumedPrefix, 0) != 0) j[k] = v;
   return j;

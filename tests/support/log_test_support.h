@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,5 +38,23 @@ inline bool anyContains(const std::vector<std::string>& lines, const std::string
 
 // A shell command running the built egotwin with `args`.
 inline std::string egotwinCommand(const std::string& args) { return "'" + egotwinBinary() + "' " + args; }
+
+// `egotwin replay LOG --no-physics` into dir/replay, then `egotwin audit LOG`
+// into dir/audit, as a user runs them on an imported log; returns the
+// replay's summary.json (null, and a failure, when either command fails).
+inline nlohmann::json replayAndAudit(const std::string& log, const std::filesystem::path& dir) {
+  std::string out;
+  const std::filesystem::path replay = dir / "replay";
+  if (run(egotwinCommand("replay " + shellQuote(log) + " --no-physics --out " + shellQuote(replay.string())), out) != 0) {
+    ADD_FAILURE() << "replay failed: " << out;
+    return nullptr;
+  }
+  if (run(egotwinCommand("audit " + shellQuote(log) + " --out " + shellQuote((dir / "audit").string())), out) != 0) {
+    ADD_FAILURE() << "audit failed: " << out;
+    return nullptr;
+  }
+  std::ifstream in(replay / "summary.json");
+  return nlohmann::json::parse(in);
+}
 
 }  // namespace egotwin::test

@@ -34,6 +34,9 @@ Eigen::VectorXd randomConfiguration(const twin::RobotModel& m, std::mt19937& rng
 // Runs a command; returns its exit status and fills `output` with stdout+stderr.
 int run(const std::string& command, std::string& output);
 
+// `s` as one word of a POSIX shell command, whatever it holds.
+std::string shellQuote(const std::string& s);
+
 }  // namespace egotwin::test
 
 // Skips the test, with the reason, when the vendor models are not present.

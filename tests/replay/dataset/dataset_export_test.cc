@@ -33,11 +33,6 @@ using nlohmann::json;
 namespace egotwin::replay {
 namespace {
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -70,7 +65,7 @@ json readParquet(const std::string& path, std::string& skip) {
     return nullptr;
   }
   const std::string dir = EGOTWIN_PARQUET_READER_DIR;
-  if (test::run("cd " + quote(dir) +
+  if (test::run("cd " + test::shellQuote(dir) +
                     " && flock .npm-ci.lock sh -c '[ node_modules/.package-lock.json -nt package-lock.json ] || "
                     "npm ci --prefer-offline --no-audit --no-fund'",
                 out) != 0) {
@@ -78,7 +73,7 @@ json readParquet(const std::string& path, std::string& skip) {
     return nullptr;
   }
   const std::string json_out = path + ".json";
-  if (test::run("node " + quote(dir + "/read_parquet.mjs") + " " + quote(path) + " " + quote(json_out), out) != 0) {
+  if (test::run("node " + test::shellQuote(dir + "/read_parquet.mjs") + " " + test::shellQuote(path) + " " + test::shellQuote(json_out), out) != 0) {
     ADD_FAILURE() << "hyparquet could not read " << path << ":\n" << out;
     return nullptr;
   }
@@ -98,7 +93,7 @@ Probe probe(const fs::path& video) {
   Probe p;
   std::string out;
   EXPECT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=width,height,r_frame_rate,nb_read_frames -of json " + quote(video.string()), out), 0)
+                      "stream=width,height,r_frame_rate,nb_read_frames -of json " + test::shellQuote(video.string()), out), 0)
       << out;
   const json j = json::parse(out.substr(out.find('{')));
   const json& s = j.at("streams").at(0);
@@ -107,7 +102,7 @@ Probe probe(const fs::path& video) {
   p.rate = s.at("r_frame_rate");
   p.frames = std::stoi(s.at("nb_read_frames").get<std::string>());
   EXPECT_EQ(test::run("ffprobe -v error -select_streams v:0 -show_entries frame=pts_time -of csv=p=0 " +
-                      quote(video.string()), out), 0);
+                      test::shellQuote(video.string()), out), 0);
   std::stringstream lines(out);
   for (std::string l; std::getline(lines, l);)
     if (!l.empty() && l.find_first_not_of("0123456789.,") == std::string::npos) p.pts.push_back(std::stod(l));
@@ -118,8 +113,8 @@ Probe probe(const fs::path& video) {
 int maxByteOfFrame(const fs::path& video, int n) {
   std::string out;
   const std::string raw = video.string() + ".rgb";
-  EXPECT_EQ(test::run("ffmpeg -v error -y -i " + quote(video.string()) + " -vf 'select=eq(n\\," + std::to_string(n) +
-                      ")' -frames:v 1 -f rawvideo -pix_fmt rgb24 " + quote(raw), out), 0) << out;
+  EXPECT_EQ(test::run("ffmpeg -v error -y -i " + test::shellQuote(video.string()) + " -vf 'select=eq(n\\," + std::to_string(n) +
+                      ")' -frames:v 1 -f rawvideo -pix_fmt rgb24 " + test::shellQuote(raw), out), 0) << out;
   const std::string bytes = slurp(raw);
   fs::remove(raw);
   int m = 0;
@@ -408,8 +403,8 @@ for name in sys.argv[1:-1]:
 json.dump(out, open(sys.argv[-1], 'w'))
 )");
   const std::string e0 = (out / "episode_0.hdf5").string(), e1 = (out / "episode_1.hdf5").string();
-  ASSERT_EQ(test::run("/usr/bin/python3 " + quote(script) + " " + quote(e0) + " " + quote(e1) + " " +
-                          quote((dir.path() / "read.json").string()), out_text), 0) << out_text;
+  ASSERT_EQ(test::run("/usr/bin/python3 " + test::shellQuote(script) + " " + test::shellQuote(e0) + " " + test::shellQuote(e1) + " " +
+                          test::shellQuote((dir.path() / "read.json").string()), out_text), 0) << out_text;
   const json read = json::parse(slurp(dir.path() / "read.json"));
   // Names as the LeRobot export gives them: left/right {x y z r6d_0..5 joints}.
   json state_names = json::array();
@@ -471,16 +466,16 @@ TEST(DatasetExport, KilledExportResumesToTheSameDataset) {
   }
   const std::string whole = (dir.path() / "whole").string(), resumed = (dir.path() / "resumed").string();
   auto command = [&](const std::string& target) {
-    return quote(test::egotwinBinary()) + " export " + quote(logs[0]) + " " + quote(logs[1]) +
-           " --robot r1pro_tesollo --fps 10 --cameras ego --embodiment both --out " + quote(target);
+    return test::shellQuote(test::egotwinBinary()) + " export " + test::shellQuote(logs[0]) + " " + test::shellQuote(logs[1]) +
+           " --robot r1pro_tesollo --fps 10 --cameras ego --embodiment both --out " + test::shellQuote(target);
   };
   ASSERT_EQ(test::run(command(whole), out), 0) << out;
   // SIGKILL once the first episode is whole and before the last is.
   const std::string kill_script = "(" + command(resumed) + " >/dev/null 2>&1 & pid=$!; "
                                   "while kill -0 $pid 2>/dev/null; do "
-                                  "grep -qE '\"total_episodes\": [12],' " + quote(resumed + "/meta/info.json") +
+                                  "grep -qE '\"total_episodes\": [12],' " + test::shellQuote(resumed + "/meta/info.json") +
                                   " 2>/dev/null && { kill -9 $pid; break; }; sleep 0.02; done; wait $pid; "
-                                  "grep -o '\"total_episodes\": [0-9]*' " + quote(resumed + "/meta/info.json") + ")";
+                                  "grep -o '\"total_episodes\": [0-9]*' " + test::shellQuote(resumed + "/meta/info.json") + ")";
   test::run(kill_script, out);
   ASSERT_NE(out.find("\"total_episodes\": "), std::string::npos) << out;
   const int killed_at = std::stoi(out.substr(out.find(": ") + 2));

@@ -28,13 +28,10 @@ using nlohmann::json;
 namespace egotwin::replay {
 namespace {
 
+using test::shellQuote;
+
 // ---- the readers ----
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string tail(const std::string& s, std::size_t n = 2000) {
   return s.size() <= n ? s : "..." + s.substr(s.size() - n);

@@ -189,15 +189,12 @@ TEST(ImportAriaMps, AReplayFollowsBothWrists) {
   EXPECT_TRUE(contains(out, "assumed controller: the grip rebuilt")) << out;
   ASSERT_EQ(test::run(egotwin("inspect-log " + take.hands + " --from aria-mps"), out), 0) << out;
   EXPECT_TRUE(contains(out, "aria-mps")) << out;
-  const fs::path o = dir.path() / "replay";
-  ASSERT_EQ(test::run(egotwin("replay " + native + " --no-physics --out " + o.string()), out), 0) << out;
-  std::ifstream in(o / "summary.json");
-  const auto s = nlohmann::json::parse(in);
+  auto s = test::replayAndAudit(native, dir.path());
+  ASSERT_TRUE(s.is_object());
   for (const char* side : {"left", "right"}) {
     EXPECT_GT(s["sides"][side]["arm_frames"].get<int>(), 250) << side;
     EXPECT_GE(s["sides"][side]["ik_success"].get<double>(), 0.9) << side;
   }
-  ASSERT_EQ(test::run(egotwin("audit " + native + " --out " + (dir.path() / "audit").string()), out), 0) << out;
 }
 
 }  // namespace

@@ -197,13 +197,10 @@ TEST(ImportNpy, AHeadsetFrameDumpReplaysWithTheArmFollowing) {
   EXPECT_EQ(log.controllerOf(HandSide::kRight).size(), log.keypointsOf(HandSide::kRight).size());
   ASSERT_EQ(test::run(egotwin("inspect-log " + path + " --fps 100 --frame headset"), out), 0) << out;
   EXPECT_TRUE(contains(out, "npy")) << out;
-  const fs::path o = dir.path() / "replay";
-  ASSERT_EQ(test::run(egotwin("replay " + native + " --no-physics --out " + o.string()), out), 0) << out;
-  std::ifstream in(o / "summary.json");
-  const auto s = nlohmann::json::parse(in);
+  auto s = test::replayAndAudit(native, dir.path());
+  ASSERT_TRUE(s.is_object());
   EXPECT_GT(s["sides"]["right"]["arm_frames"].get<int>(), 250);
   EXPECT_GE(s["sides"]["right"]["ik_success"].get<double>(), 0.9);
-  ASSERT_EQ(test::run(egotwin("audit " + native + " --out " + (dir.path() / "audit").string()), out), 0) << out;
   // A failed import leaves no log behind.
   const std::string bad = dir.write("bad_R.npy", "\x93NUMPY");
   EXPECT_NE(test::run(egotwin("import " + bad + " --fps 30 --out " + (dir.path() / "bad.jsonl").string()), out), 0);

@@ -191,15 +191,12 @@ TEST(ImportPoseCsv, AUnityTakeReplaysWithTheArmsFollowing) {
     EXPECT_NEAR((log.headset[i].p - synth.headset[i].p).norm(), 0, 1e-6);
   }
   ASSERT_EQ(test::run(egotwin("inspect-log " + path + flags), out), 0) << out;
-  const fs::path o = dir.path() / "replay";
-  ASSERT_EQ(test::run(egotwin("replay " + native + " --no-physics --out " + o.string()), out), 0) << out;
-  std::ifstream in(o / "summary.json");
-  const auto s = nlohmann::json::parse(in);
+  auto s = test::replayAndAudit(native, dir.path());
+  ASSERT_TRUE(s.is_object());
   for (const char* side : {"left", "right"}) {
     EXPECT_GT(s["sides"][side]["arm_frames"].get<int>(), 250) << side;
     EXPECT_GE(s["sides"][side]["ik_success"].get<double>(), 0.9) << side;
   }
-  ASSERT_EQ(test::run(egotwin("audit " + native + " --out " + (dir.path() / "audit").string()), out), 0) << out;
 }
 
 }  // namespace

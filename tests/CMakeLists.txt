@@ -84,8 +84,9 @@ if(EGOTWIN_WITH_EGL)
 endif()
 # The dataset export renders its videos; its Parquet files are read back with hyparquet.
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin_tests PRIVATE replay/dataset/dataset_export_test.cc)
-  set_source_files_properties(replay/dataset/dataset_export_test.cc PROPERTIES
+  target_sources(egotwin_tests PRIVATE replay/dataset/dataset_export_test.cc replay/dataset/lerobot_v30_export_test.cc
+                                       replay/dataset/lerobot_v30_test.cc)
+  set_source_files_properties(replay/dataset/dataset_export_test.cc replay/dataset/lerobot_v30_export_test.cc PROPERTIES
     COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
 endif()
 # The ctest names are the gtest names (each parameterised suite names its

@@ -19,6 +19,7 @@
 #include "replay/server/server.h"
 #include "replay/report/inspect.h"
 #include "replay/report/inspect_log.h"
+#include "replay/cli/dataset_merge_command.h"
 #include "replay/log/log_input.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
@@ -562,6 +563,8 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
   export_cmd->add_option("--lod", export_args.lod, "draw meshes simplified to this fraction of their triangles, 0.01 to 1")
       ->capture_default_str();
   export_cmd->add_option("--duration", export_args.duration, "export only each log's first S seconds (0: all)");
+  export_cmd->add_option("--first-episode", export_args.first_episode, "a shard: its episode 0 is the whole "
+                         "export's episode N (merge orders shards by it)")->check(CLI::NonNegativeNumber);
   export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
   addModelSourceOption(export_cmd, export_args.replay.robot.model_source);
@@ -667,6 +670,9 @@ int main(int argc, char** argv) {
   addReplayCommand(app, inv);
   addRenderCommand(app, inv);
   addExportCommand(app, inv);
+#if EGOTWIN_HAVE_EGL
+  egotwin::cli::addMergeCommand(app, inv.command);
+#endif
   addAuditCommand(app, inv);
   addSynthCommand(app, inv);
   addAllowedPairsCommand(app, inv);

@@ -274,6 +274,7 @@ nlohmann::json runExportCommand(const ExportCommand& a, const CommandHooks& hook
   options.frame.skeleton = a.overlay == Overlay::kSkeleton;
   options.frame.renderer.lod_ratio = a.lod;
   options.frame.cameras = splitCameras(a.cameras);
+  if (a.first_episode >= 0) options.first_episode = static_cast<std::size_t>(a.first_episode);
   std::ostream& out = textOut(hooks);
   std::optional<DatasetExport> dataset;
   for (std::size_t i = 0; i < a.logs.size(); ++i) {
@@ -295,6 +296,10 @@ nlohmann::json runExportCommand(const ExportCommand& a, const CommandHooks& hook
     const int n = dataset->addLog(
         i, source, [&](std::size_t done, std::size_t total) { step(hooks, "export " + source.name, done, total); });
     out << "  " << a.logs[i] << ": " << n << " episode(s) of " << dataset->framesOf(source) << " frames\n";
+  }
+  if (dataset) {
+    out << "  joining the episodes into the dataset's files\n";
+    dataset->finish();
   }
   const auto summary = dataset->summary();
   out << "exported " << summary["episodes"] << " episodes (" << summary["frames"] << " frames at " << a.fps

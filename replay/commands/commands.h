@@ -105,6 +105,7 @@ struct ExportCommand {
   Overlay overlay = Overlay::kSkeleton;
   double lod = 1.0;
   double duration = 0;  // s per log, 0: whole logs
+  long long first_episode = -1;  // >= 0: a shard whose episode 0 is the whole export's episode first_episode
 };
 
 // The range checks of each command's numbers (options.h), the same for the

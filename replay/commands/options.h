@@ -51,7 +51,7 @@ struct Choices<Overlay> {
 template <>
 struct Choices<DatasetFormat> {
   static constexpr std::array<std::pair<std::string_view, DatasetFormat>, 2> table{
-      {{"lerobot", DatasetFormat::kLeRobot}, {"aloha", DatasetFormat::kAloha}}};
+      {{"lerobot", DatasetFormat::kLeRobot}, {"lerobot-v2.1", DatasetFormat::kLeRobotV21}, {"aloha", DatasetFormat::kAloha}}};
 };
 template <>
 struct Choices<EmbodimentChoice> {

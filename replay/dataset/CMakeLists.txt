@@ -7,6 +7,7 @@ add_library(egotwin_dataset
   parquet_format.cc
   parquet_schema.cc
   parquet_writer.cc
+  video_concat.cc
   video_writer.cc
 )
 target_link_libraries(egotwin_dataset PUBLIC egotwin_pipeline egotwin_render)
@@ -14,6 +15,10 @@ target_link_libraries(egotwin_dataset PUBLIC egotwin_pipeline egotwin_render)
 # private as in egotwin_log.
 pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBHDF5)
+# FFmpeg's libraries join the LeRobot v3.0 videos (video_concat.cc).
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBAV)
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc lerobot_writer.cc render_job.cc)
+  target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc dataset_merge.cc lerobot_v30_meta.cc lerobot_v30_writer.cc
+                                         lerobot_writer.cc render_job.cc)
 endif()

@@ -4,7 +4,9 @@
 
 namespace egotwin::replay {
 
-enum class DatasetFormat { kLeRobot, kAloha };
+// kLeRobot: v3.0, today's LeRobot; kLeRobotV21: v2.1, what openpi's pinned
+// LeRobot reads; kAloha: ALOHA-style HDF5.
+enum class DatasetFormat { kLeRobot, kLeRobotV21, kAloha };
 
 // Which episodes each log gives: the robot twin, the human view, or both
 // (robot first, then human, adjacent episode indices).

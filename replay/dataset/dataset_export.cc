@@ -8,6 +8,7 @@
 
 #include "replay/dataset/aloha_writer.h"
 #include "replay/dataset/episode_features.h"
+#include "replay/dataset/lerobot_v30_writer.h"
 #include "replay/dataset/lerobot_writer.h"
 #include "replay/dataset/video_writer.h"
 #include "twin/atomic_file.h"
@@ -59,7 +60,8 @@ struct DatasetExport::Impl {
   std::vector<std::string> cameras;        // robot camera names, in order
   std::vector<std::pair<int, int>> sizes;  // (width, height) per camera
   std::unique_ptr<EpisodeFeatures> columns;
-  LeRobotMeta meta;
+  LeRobotMeta meta;                     // v2.1
+  std::unique_ptr<LeRobotV30Writer> v30;  // v3.0
 
   // Whole episodes (LeRobot: in meta/; ALOHA: files), in index order.
   std::vector<json> episodes;       // episodes.jsonl objects
@@ -68,7 +70,8 @@ struct DatasetExport::Impl {
   double seconds = 0;               // s, writing in this process
   std::size_t written = 0;          // episodes written by this process
 
-  bool lerobot() const { return options.format == DatasetFormat::kLeRobot; }
+  bool lerobot() const { return options.format != DatasetFormat::kAloha; }
+  bool v21() const { return options.format == DatasetFormat::kLeRobotV21; }
   int perLog() const { return options.embodiment == EmbodimentChoice::kBoth ? 2 : 1; }
   bool humanEpisode(int slot) const {
     return options.embodiment == EmbodimentChoice::kHuman || (options.embodiment == EmbodimentChoice::kBoth && slot == 1);
@@ -76,7 +79,7 @@ struct DatasetExport::Impl {
   fs::path alohaPath(std::size_t e) const { return out / ("episode_" + std::to_string(e) + ".hdf5"); }
 
   json exportIdentity() const {
-    return {{"format", lerobot() ? "lerobot" : "aloha"},
+    json id = {{"format", options.format == DatasetFormat::kLeRobot ? "lerobot-v3.0" : v21() ? "lerobot-v2.1" : "aloha"},
             {"fps", options.fps},
             {"robot", model->name},
             {"cameras", cameras},
@@ -85,6 +88,8 @@ struct DatasetExport::Impl {
                                                                             : "robot"},
             {"skeleton", options.frame.skeleton},
             {"features", columns->features()}};
+    if (options.first_episode) id["shard"] = {{"first_episode", *options.first_episode}};
+    return id;
   }
 
   json fpsJson() const {
@@ -106,11 +111,15 @@ struct DatasetExport::Impl {
   }
 
   void loadLeRobot() {
-    meta.load(out, cameras, [&](json ep) {
+    auto kept = [&](json ep) {
       for (const auto& t : ep.at("tasks")) taskIndex(t.get<std::string>());
       frames_total += ep.at("length").get<std::size_t>();
       episodes.push_back(std::move(ep));
-    });
+    };
+    if (v30)
+      v30->load(kept);
+    else
+      meta.load(out, cameras, kept);
   }
 
   void loadAloha() {
@@ -163,9 +172,16 @@ struct DatasetExport::Impl {
       ep.first_index = next_index;
       next_index += T;
       ep.task = taskIndex(task);
-      if (lerobot()) {
-        ep.lerobot = std::make_unique<LeRobotEpisode>(out, ep.index, ep.first_index, ep.task, columns->schema(),
-                                                      cameras, sizes, codec, options.fps);
+      if (v30) {
+        if (v30->finished())
+          throw std::runtime_error(out.string() + " holds a finished dataset of " + std::to_string(episodes.size()) +
+                                   " episodes; export the other logs into a new folder and join them with "
+                                   "`egotwin merge`");
+        ep.lerobot = v30->beginEpisode(ep.index, ep.first_index, ep.task);
+      } else if (lerobot()) {
+        ep.lerobot = std::make_unique<LeRobotEpisode>(leRobotV21Files(out, ep.index, cameras), ep.index,
+                                                      ep.first_index, ep.task, columns->schema(), cameras, sizes,
+                                                      codec, options.fps);
       } else {
         std::vector<AlohaCamera> cams;
         for (std::size_t c = 0; c < cameras.size(); ++c) cams.push_back({cameras[c], sizes[c].first, sizes[c].second});
@@ -239,7 +255,11 @@ struct DatasetExport::Impl {
       json record = {{"episode_index", ep.index}, {"tasks", {tasks[ep.task]}}, {"length", T},
                      {"embodiment", ep.human ? "human" : "robot"}, {"source_log", source_name}};
       record["paired_episode_index"] = perLog() == 2 ? json(paired) : json(nullptr);
-      if (ep.lerobot) {
+      if (v30) {
+        v30->endEpisode(*ep.lerobot, record, ep.first_index, T);
+        episodes.push_back(record);
+        frames_total += T;
+      } else if (ep.lerobot) {
         const json stats = ep.lerobot->finish();
         meta.addEpisode(record, ep.index, stats);
         episodes.push_back(record);
@@ -286,6 +306,10 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   I.context = &context;
   I.options = std::move(options);
   if (!(I.options.fps > 0)) throw std::invalid_argument("dataset export: --fps must be positive");
+  // LeRobot types fps as an integer (DatasetInfo.fps: int, lerobot v0.6.1 datasets/utils.py).
+  if (I.options.format != DatasetFormat::kAloha && std::abs(I.options.fps - std::round(I.options.fps)) > 1e-9)
+    throw std::invalid_argument("dataset export: --fps " + std::to_string(I.options.fps) +
+                                " is not a whole number, and LeRobot types fps as an integer");
   const twin::RobotModel& m = *I.model;
   std::string valid;
   for (const auto& c : m.cameras) valid += (valid.empty() ? "" : ", ") + c.name;
@@ -301,12 +325,11 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   }
   fs::create_directories(I.out);
   removeTemporaries(I.out);
-  if (I.options.format == DatasetFormat::kLeRobot) I.codec = probeMp4Codec(I.out.string());
+  if (I.lerobot()) I.codec = probeMp4Codec(I.out.string());
   I.columns = std::make_unique<EpisodeFeatures>(m, I.cameras, I.sizes, I.codec.name, I.fpsJson());
 
   // The export's identity: a resume must be the same export.
-  const fs::path identity_file = I.out / (I.options.format == DatasetFormat::kLeRobot ? "meta/egotwin_export.json"
-                                                                                    : "egotwin_export.json");
+  const fs::path identity_file = I.out / (I.lerobot() ? "meta/egotwin_export.json" : "egotwin_export.json");
   const json identity = I.exportIdentity();
   if (fs::exists(identity_file)) {
     const json was = json::parse(std::ifstream(identity_file, std::ios::binary));
@@ -319,6 +342,12 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   }
   twin::writeFileAtomically(identity_file.string(), identity.dump(2) + "\n");
   if (I.options.format == DatasetFormat::kLeRobot) {
+    I.v30 = std::make_unique<LeRobotV30Writer>(
+        I.out, I.columns->schema(), I.cameras, I.sizes, I.codec, I.options.fps,
+        LeRobotInfo{I.options.robot_type.empty() ? m.name : I.options.robot_type, I.fpsJson(), I.cameras.size(),
+                    I.columns->features()});
+    I.loadLeRobot();
+  } else if (I.lerobot()) {
     I.loadLeRobot();
     I.writeMeta();
   } else {
@@ -327,6 +356,10 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
 }
 
 DatasetExport::~DatasetExport() = default;
+
+void DatasetExport::finish() {
+  if (impl_->v30) impl_->v30->finish(impl_->tasks);
+}
 
 int DatasetExport::episodesPerLog() const { return impl_->perLog(); }
 

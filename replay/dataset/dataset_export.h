@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct DatasetExportOptions {
   // overlay, renderer options. `human` is set by the export itself.
   FrameRenderOptions frame;
   std::string robot_type;  // info.json robot_type; empty: the model's name
+  // Set: this export is a shard of a larger one, its episode 0 being that
+  // one's episode `first_episode` (recorded in meta/egotwin_export.json;
+  // `egotwin merge` orders shards by it).
+  std::optional<std::size_t> first_episode;
 };
 
 // The replay frames a dataset at `fps` takes from a replay of `frames`
@@ -81,6 +86,10 @@ class DatasetExport {
   // skipped).
   int addLog(std::size_t log, const ExportSource& source,
              const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+  // After the last log: LeRobot v3.0 joins the staged episodes into its
+  // files and writes meta/ (the other formats are whole after each log).
+  void finish();
 
   // Dataset frames a source gives per episode, at the export's fps.
   std::size_t framesOf(const ExportSource& source) const;

@@ -117,15 +117,21 @@ json ImageStats::toJson() const {
           {"count", {frames}}};
 }
 
-LeRobotEpisode::LeRobotEpisode(const fs::path& root, std::size_t index, std::size_t first_index, std::size_t task,
-                               const ParquetSchema& schema, const std::vector<std::string>& cameras,
+EpisodeFiles leRobotV21Files(const fs::path& root, std::size_t episode, const std::vector<std::string>& cameras) {
+  EpisodeFiles files{leRobotParquetPath(root, episode), {}};
+  for (const auto& c : cameras) files.videos.push_back(leRobotVideoPath(root, episode, c));
+  return files;
+}
+
+LeRobotEpisode::LeRobotEpisode(const EpisodeFiles& files, std::size_t index, std::size_t first_index,
+                               std::size_t task, const ParquetSchema& schema, const std::vector<std::string>& cameras,
                                const std::vector<std::pair<int, int>>& sizes, const VideoCodec& codec, double fps)
     : index_(index), first_index_(first_index), task_(task), fps_(fps), cameras_(cameras) {
   ParquetWriteOptions po;
   po.metadata = {{"huggingface", huggingfaceFeatures(schema)}};
-  parquet_ = std::make_unique<ParquetWriter>(leRobotParquetPath(root, index).string(), schema, po);
+  parquet_ = std::make_unique<ParquetWriter>(files.parquet.string(), schema, po);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
-    videos_.push_back(std::make_unique<Mp4Writer>(leRobotVideoPath(root, index, cameras[c]).string(), fps, codec));
+    videos_.push_back(std::make_unique<Mp4Writer>(files.videos.at(c).string(), fps, codec));
     videos_.back()->open(sizes[c].first, sizes[c].second);
   }
   image_stats_.resize(cameras.size());

@@ -57,6 +57,16 @@ struct ImageStats {
   nlohmann::json toJson() const;
 };
 
+// Where one episode's files go: v2.1 puts them in place
+// (leRobotParquetPath, leRobotVideoPath), v3.0 stages them for joining
+// (lerobot_v30_writer.h).
+struct EpisodeFiles {
+  std::filesystem::path parquet;
+  std::vector<std::filesystem::path> videos;  // one per camera, in the cameras' order
+};
+EpisodeFiles leRobotV21Files(const std::filesystem::path& root, std::size_t episode,
+                             const std::vector<std::string>& cameras);
+
 // One episode being written: its Parquet file, a video per camera (both
 // opened here) and its statistics.
 class LeRobotEpisode {
@@ -64,7 +74,7 @@ class LeRobotEpisode {
   // `index`: the episode's; `first_index`: the dataset-wide index of its
   // frame 0; `task`: its task_index. Throws std::runtime_error naming a
   // file that cannot be opened.
-  LeRobotEpisode(const std::filesystem::path& root, std::size_t index, std::size_t first_index, std::size_t task,
+  LeRobotEpisode(const EpisodeFiles& files, std::size_t index, std::size_t first_index, std::size_t task,
                  const ParquetSchema& schema, const std::vector<std::string>& cameras,
                  const std::vector<std::pair<int, int>>& sizes, const VideoCodec& codec, double fps);
 

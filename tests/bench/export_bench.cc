@@ -2,7 +2,7 @@
 // 100 Hz, rendering, H.264 encoding, Parquet and meta), on whatever EGL
 // gives (Mesa llvmpipe on a machine without a GPU).
 //
-// `lerobot`: r1pro_tesollo on the embedded models, a synthetic
+// `lerobot` (v3.0; `lerobot_v21` the same as v2.1): r1pro_tesollo on the embedded models, a synthetic
 // tomato-sorting log of kSeconds (seed 1) at 30 fps, every camera (ego 1280x720 and
 // both 640x480 wrist fisheyes), robot episode only: frames_per_s (dataset
 // frames per wall second) and mb_per_minute (bytes on disk per minute of
@@ -52,6 +52,7 @@ json measure(const render::EglContext& context, rp::DatasetFormat format, rp::Em
   const rp::ExportSource source{"tomato_sorting", &replay, &timeline, &scene};
   const auto start = Clock::now();
   const int episodes = dataset.addLog(0, source);
+  dataset.finish();
   const double wall = elapsedUs(start) / 1e6;
   const json summary = dataset.summary();
   const double frames = summary["frames"].get<double>();
@@ -80,6 +81,7 @@ json benchExport() {
   out["log_seconds"] = kSeconds;
   out["fps"] = 30;
   out["lerobot"] = measure(context, rp::DatasetFormat::kLeRobot, rp::EmbodimentChoice::kRobot, kSeconds);
+  out["lerobot_v21"] = measure(context, rp::DatasetFormat::kLeRobotV21, rp::EmbodimentChoice::kRobot, kSeconds);
   out["lerobot_both"] = measure(context, rp::DatasetFormat::kLeRobot, rp::EmbodimentChoice::kBoth, kSeconds);
   out["aloha"] = measure(context, rp::DatasetFormat::kAloha, rp::EmbodimentChoice::kRobot, 1.0);
   out["frames_per_s"] = out["lerobot"]["frames_per_s"];

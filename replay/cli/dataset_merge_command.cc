@@ -1,0 +1,33 @@
+#include "replay/cli/dataset_merge_command.h"
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "replay/dataset/dataset_merge.h"
+
+namespace egotwin::cli {
+
+void addMergeCommand(CLI::App& app, std::function<int()>& command) {
+  struct Args {
+    std::vector<std::string> datasets;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "merge", "join LeRobot v3.0 exports into one dataset: independent exports appended in the order given, "
+               "shards of one export in their recorded order");
+  cmd->add_option("datasets", args->datasets, "the v3.0 dataset folders written by `egotwin export`")->required();
+  cmd->add_option("--out", args->out, "the merged dataset folder (new or empty)")->required();
+  cmd->callback([args, &command] {
+    command = [args] {
+      const auto summary = replay::mergeDatasets(args->datasets, args->out);
+      std::cout << "merged " << summary["datasets"] << " datasets: " << summary["episodes"] << " episodes, "
+                << summary["frames"] << " frames, " << summary["tasks"] << " tasks into " << args->out << "\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace egotwin::cli

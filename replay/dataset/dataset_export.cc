@@ -286,6 +286,9 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   I.context = &context;
   I.options = std::move(options);
   if (!(I.options.fps > 0)) throw std::invalid_argument("dataset export: --fps must be positive");
+  if (I.options.fps != std::round(I.options.fps))
+    throw std::invalid_argument("dataset export: --fps must be a whole number (LeRobot's info.json fps is an int), got " +
+                                std::to_string(I.options.fps));
   const twin::RobotModel& m = *I.model;
   std::string valid;
   for (const auto& c : m.cameras) valid += (valid.empty() ? "" : ", ") + c.name;
@@ -301,7 +304,7 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   }
   fs::create_directories(I.out);
   removeTemporaries(I.out);
-  if (I.options.format == DatasetFormat::kLeRobot) I.codec = probeMp4Codec(I.out.string());
+  if (I.options.format == DatasetFormat::kLeRobot) I.codec = findVideoCodec(I.options.video_codec);
   I.columns = std::make_unique<EpisodeFeatures>(m, I.cameras, I.sizes, I.codec.name, I.fpsJson());
 
   // The export's identity: a resume must be the same export.

@@ -33,7 +33,8 @@ namespace egotwin::replay {
 
 struct DatasetExportOptions {
   DatasetFormat format = DatasetFormat::kLeRobot;
-  double fps = 30;  // Hz, of the dataset; at most the replay clock's rate
+  double fps = 30;  // Hz, of the dataset: a whole number (LeRobot's fps is an int), at most the replay clock's rate
+  VideoCodecChoice video_codec = VideoCodecChoice::kAuto;  // LeRobot: replay/dataset/video_writer.h
   EmbodimentChoice embodiment = EmbodimentChoice::kRobot;
   // Cameras (the robot config's names; empty: every camera), skeleton
   // overlay, renderer options. `human` is set by the export itself.

@@ -340,11 +340,13 @@ nlohmann::json runRenderJob(std::shared_ptr<const twin::RobotModel> model, Repla
   const std::size_t total = (timeline.frameCount() + options.every - 1) / options.every;
 
   std::vector<std::unique_ptr<Mp4Writer>> robot_video, human_video;
+  const VideoCodec codec = options.video ? findVideoCodec(options.video_codec) : VideoCodec{};
   for (const auto* c : cameras) {
     if (options.video) {
-      robot_video.push_back(std::make_unique<Mp4Writer>((out / (c->name + ".mp4")).string(), fps));
+      robot_video.push_back(std::make_unique<Mp4Writer>((out / (c->name + ".mp4")).string(), fps, codec));
       if (options.frame.human)
-        human_video.push_back(std::make_unique<Mp4Writer>((out / ("human_" + c->name + ".mp4")).string(), fps));
+        human_video.push_back(
+            std::make_unique<Mp4Writer>((out / ("human_" + c->name + ".mp4")).string(), fps, codec));
     }
   }
   nlohmann::json files = nlohmann::json::array();

@@ -23,6 +23,7 @@
 
 #include "render/renderer.h"
 #include "render/skeleton_overlay.h"
+#include "replay/dataset/dataset_choices.h"
 #include "replay/pipeline/replay_engine.h"
 #include "replay/log/timeline.h"
 #include "retarget/hand_skeleton.h"
@@ -92,6 +93,7 @@ struct RenderJobOptions {
   FrameRenderOptions frame;
   int every = 1;           // render frames 0, N, 2N, ...
   bool video = true;       // an MP4 per camera (and per embodiment)
+  VideoCodecChoice video_codec = VideoCodecChoice::kAuto;  // replay/dataset/video_writer.h
   bool images = true;      // PNGs per frame
 };
 

@@ -526,6 +526,8 @@ void addRenderCommand(CLI::App& app, Invocation& inv) {
       ->capture_default_str();
   render_cmd->add_option("--duration", render.duration, "render only the log's first S seconds (0: all)");
   render_cmd->add_flag("--no-video", render.no_video, "no MP4s");
+  addChoiceOption<egotwin::replay::VideoCodecChoice>(render_cmd, "--video-codec", render.video_codec,
+                                                     "auto (AV1 where FFmpeg has libsvtav1, else H.264), av1 or h264");
   render_cmd->add_flag("--no-images", render.no_images, "no per-frame PNGs");
   render_cmd->add_option("--rate", render.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   render_cmd->add_flag("--no-physics", render.replay.no_physics, "kinematic replay: the achieved q is the target");
@@ -559,6 +561,9 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
       ->capture_default_str();
   addChoiceOption<egotwin::replay::Overlay>(export_cmd, "--overlay", export_args.overlay,
                                             "skeleton (the finger skeletons, the default) or none");
+  addChoiceOption<egotwin::replay::VideoCodecChoice>(
+      export_cmd, "--video-codec", export_args.video_codec,
+      "auto (AV1 with libsvtav1 as LeRobot encodes, the default; H.264 where FFmpeg lacks it), av1 or h264");
   export_cmd->add_option("--lod", export_args.lod, "draw meshes simplified to this fraction of their triangles, 0.01 to 1")
       ->capture_default_str();
   export_cmd->add_option("--duration", export_args.duration, "export only each log's first S seconds (0: all)");

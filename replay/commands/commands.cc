@@ -235,6 +235,7 @@ nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hook
   RenderJobOptions options;
   options.every = a.every;
   options.video = !a.no_video;
+  options.video_codec = a.video_codec;
   options.images = !a.no_images;
   options.frame.skeleton = a.overlay == Overlay::kSkeleton;
   options.frame.human = a.human;
@@ -270,6 +271,7 @@ nlohmann::json runExportCommand(const ExportCommand& a, const CommandHooks& hook
   DatasetExportOptions options;
   options.format = a.format;
   options.fps = a.fps;
+  options.video_codec = a.video_codec;
   options.embodiment = a.embodiment;
   options.frame.skeleton = a.overlay == Overlay::kSkeleton;
   options.frame.renderer.lod_ratio = a.lod;

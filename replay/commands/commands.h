@@ -88,6 +88,7 @@ struct RenderCommand {
   int every = 10;
   bool human = false;
   bool no_video = false;
+  VideoCodecChoice video_codec = VideoCodecChoice::kAuto;
   bool no_images = false;
   double lod = 1.0;
   double duration = 0;  // s, 0: the whole log
@@ -103,6 +104,7 @@ struct ExportCommand {
   EmbodimentChoice embodiment = EmbodimentChoice::kRobot;
   std::string scene = "auto";
   Overlay overlay = Overlay::kSkeleton;
+  VideoCodecChoice video_codec = VideoCodecChoice::kAuto;  // LeRobot's videos
   double lod = 1.0;
   double duration = 0;  // s per log, 0: whole logs
 };

@@ -23,6 +23,8 @@ void checkRate(double rate_hz) {
 void checkFps(double fps, double rate_hz) {
   if (!(fps > 0 && fps <= rate_hz))
     throw OptionError("fps", "expected 0 < fps <= the replay rate (" + number(rate_hz) + " Hz), got " + number(fps));
+  // LeRobot's info.json types fps as an int (v0.6.1, src/lerobot/datasets/utils.py DatasetInfo.fps).
+  if (fps != std::round(fps)) throw OptionError("fps", "expected a whole number of frames per second, got " + number(fps));
 }
 
 void checkDuration(double seconds) {

@@ -58,6 +58,12 @@ struct Choices<EmbodimentChoice> {
   static constexpr std::array<std::pair<std::string_view, EmbodimentChoice>, 3> table{
       {{"robot", EmbodimentChoice::kRobot}, {"human", EmbodimentChoice::kHuman}, {"both", EmbodimentChoice::kBoth}}};
 };
+// "av1" names the stream's codec, as LeRobot's info.json and ffprobe do.
+template <>
+struct Choices<VideoCodecChoice> {
+  static constexpr std::array<std::pair<std::string_view, VideoCodecChoice>, 3> table{
+      {{"auto", VideoCodecChoice::kAuto}, {"av1", VideoCodecChoice::kAv1}, {"h264", VideoCodecChoice::kH264}}};
+};
 template <>
 struct Choices<twin::ModelSource> {
   static constexpr std::array<std::pair<std::string_view, twin::ModelSource>, 2> table{
@@ -89,7 +95,7 @@ E parseChoice(const std::string& option, const std::string& text) {
 
 // Range checks shared by the commands; each throws OptionError.
 void checkRate(double rate_hz);                 // rate: 0 < rate <= 1000 Hz
-void checkFps(double fps, double rate_hz);      // fps: 0 < fps <= rate
+void checkFps(double fps, double rate_hz);      // fps: a whole number, 0 < fps <= rate
 void checkDuration(double seconds);             // duration: >= 0 s (0: all)
 void checkLod(double ratio);                    // lod: 0.01 <= lod <= 1
 void checkEvery(int every);                     // every: >= 1

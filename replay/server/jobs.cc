@@ -180,6 +180,7 @@ JobCommand renderJob(const JobSpec& s) {
   r.read("every", c.every);
   r.read("human", c.human);
   r.read("no_video", c.no_video);
+  r.choice("video_codec", c.video_codec);
   r.read("no_images", c.no_images);
   r.read("lod", c.lod);
   r.read("duration", c.duration);
@@ -208,6 +209,7 @@ JobCommand exportJob(const JobSpec& s) {
   r.choice("embodiment", c.embodiment);
   r.preset("scene", c.scene);
   r.choice("overlay", c.overlay);
+  r.choice("video_codec", c.video_codec);
   r.read("lod", c.lod);
   r.read("duration", c.duration);
   r.finish();

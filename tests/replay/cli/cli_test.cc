@@ -209,6 +209,9 @@ TEST(Cli, BadOptionValuesNameTheFlag) {
       {"render '" + log + "' --lod 2", "--lod: expected 0.01 <= lod <= 1"},
       {"render '" + log + "' --every 0", "--every: expected a positive integer"},
       {"export '" + log + "' --fps 500", "--fps: expected 0 < fps <= the replay rate"},
+      {"export '" + log + "' --fps 7.5", "--fps: expected a whole number of frames per second, got 7.5"},
+      {"export '" + log + "' --video-codec mpeg4", "--video-codec: 'mpeg4' is not one of auto, av1, h264"},
+      {"render '" + log + "' --video-codec vp9", "--video-codec: 'vp9' is not one of auto, av1, h264"},
   };
   for (const auto& [args, expect] : cases) {
     std::string text;

@@ -90,7 +90,7 @@ json readParquet(const std::string& path, std::string& skip) {
 // ffprobe's frame count, frame rate, size and frame times of a video.
 struct Probe {
   int frames = 0, width = 0, height = 0;
-  std::string rate;
+  std::string rate, codec, pix_fmt;
   std::vector<double> pts;
 };
 
@@ -98,13 +98,15 @@ Probe probe(const fs::path& video) {
   Probe p;
   std::string out;
   EXPECT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=width,height,r_frame_rate,nb_read_frames -of json " + quote(video.string()), out), 0)
+                      "stream=width,height,r_frame_rate,nb_read_frames,codec_name,pix_fmt -of json " + quote(video.string()), out), 0)
       << out;
   const json j = json::parse(out.substr(out.find('{')));
   const json& s = j.at("streams").at(0);
   p.width = s.at("width");
   p.height = s.at("height");
   p.rate = s.at("r_frame_rate");
+  p.codec = s.at("codec_name");
+  p.pix_fmt = s.at("pix_fmt");
   p.frames = std::stoi(s.at("nb_read_frames").get<std::string>());
   EXPECT_EQ(test::run("ffprobe -v error -select_streams v:0 -show_entries frame=pts_time -of csv=p=0 " +
                       quote(video.string()), out), 0);
@@ -302,6 +304,11 @@ void expectEpisodeVideos(const fs::path& out, int e, std::size_t T) {
     const fs::path video = out / "videos/chunk-000" / ("observation.images." + cam) /
                            ("episode_00000" + std::to_string(e) + ".mp4");
     const Probe p = probe(video);
+    // The codec info.json names (LeRobot's encoding: replay/dataset/video_writer.h).
+    const json info = json::parse(slurp(out / "meta/info.json"));
+    EXPECT_EQ(p.codec, info["features"]["observation.images." + cam]["info"]["video.codec"]) << video;
+    EXPECT_TRUE(p.codec == "av1" || p.codec == "h264") << p.codec;
+    EXPECT_EQ(p.pix_fmt, "yuv420p") << video;
     EXPECT_EQ(p.frames, int(T)) << video;
     EXPECT_EQ(p.rate, "10/1") << video;
     EXPECT_EQ(p.width, cam == "ego" ? 1280 : 640);
@@ -509,13 +516,8 @@ TEST(DatasetExport, KilledExportResumesToTheSameDataset) {
   std::sort(a_files.begin(), a_files.end());
   std::sort(b_files.begin(), b_files.end());
   EXPECT_EQ(a_files, b_files) << "no temporary files left, no episode missing";
-  for (const auto& f : a_files) {
-    if (f.size() > 4 && f.substr(f.size() - 4) == ".mp4") {
-      EXPECT_EQ(probe(fs::path(whole) / f).frames, probe(fs::path(resumed) / f).frames) << f;
-    } else {
-      EXPECT_TRUE(slurp(fs::path(whole) / f) == slurp(fs::path(resumed) / f)) << f << " differs";
-    }
-  }
+  // Videos too: the encoding is bit-exact (replay/dataset/video_writer.h).
+  for (const auto& f : a_files) EXPECT_TRUE(slurp(fs::path(whole) / f) == slurp(fs::path(resumed) / f)) << f << " differs";
 }
 
 TEST(DatasetExport, RefusesAFolderHoldingAnotherExport) {

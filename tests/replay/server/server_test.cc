@@ -385,6 +385,8 @@ TEST_F(ServerTest, BadOptionValuesAreRefusedNamingTheOption) {
       {"export", {{"format", "rosbag"}}, "options.format: 'rosbag' is not one of lerobot, aloha"},
       {"export", {{"embodiment", "cat"}}, "robot, human, both"},
       {"export", {{"fps", 0}}, "options.fps"},
+      {"export", {{"fps", 12.5}}, "options.fps: expected a whole number"},
+      {"export", {{"video_codec", "mpeg4"}}, "options.video_codec: 'mpeg4' is not one of auto, av1, h264"},
       {"replay", {{"hands", "three"}}, "options.hands: 'three' is not one of left, right, both"},
       {"audit", {{"hands", 2}}, "options.hands: expected one of left, right, both"},
       {"replay", {{"rate", 5000}}, "options.rate: expected 0 < rate <= 1000"},

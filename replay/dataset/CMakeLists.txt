@@ -15,8 +15,8 @@ target_link_libraries(egotwin_dataset PUBLIC egotwin_pipeline egotwin_render)
 # private as in egotwin_log.
 pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBHDF5)
-# FFmpeg's libraries join the LeRobot v3.0 videos (video_concat.cc).
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+# FFmpeg's libraries encode the videos (video_writer.cc) and join them (video_concat.cc), private likewise.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBAV)
 if(EGOTWIN_WITH_EGL)
   target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc dataset_merge.cc lerobot_v30_meta.cc lerobot_v30_writer.cc

@@ -325,7 +325,7 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   }
   fs::create_directories(I.out);
   removeTemporaries(I.out);
-  if (I.lerobot()) I.codec = probeMp4Codec(I.out.string());
+  if (I.lerobot()) I.codec = findVideoCodec(I.options.video_codec);
   I.columns = std::make_unique<EpisodeFeatures>(m, I.cameras, I.sizes, I.codec.name, I.fpsJson());
 
   // The export's identity: a resume must be the same export.

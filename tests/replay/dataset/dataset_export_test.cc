@@ -95,6 +95,11 @@ void expectEpisodeVideos(const fs::path& out, int e, std::size_t T) {
     const fs::path video = out / "videos/chunk-000" / ("observation.images." + cam) /
                            ("episode_00000" + std::to_string(e) + ".mp4");
     const Probe p = probe(video);
+    // The codec info.json names (LeRobot's encoding: replay/dataset/video_writer.h).
+    const json info = json::parse(slurp(out / "meta/info.json"));
+    EXPECT_EQ(p.codec, info["features"]["observation.images." + cam]["info"]["video.codec"]) << video;
+    EXPECT_TRUE(p.codec == "av1" || p.codec == "h264") << p.codec;
+    EXPECT_EQ(p.pix_fmt, "yuv420p") << video;
     EXPECT_EQ(p.frames, int(T)) << video;
     EXPECT_EQ(p.rate, "10/1") << video;
     EXPECT_EQ(p.width, cam == "ego" ? 1280 : 640);
@@ -303,13 +308,8 @@ TEST(DatasetExport, KilledV21ExportResumesToTheSameDataset) {
   std::sort(a_files.begin(), a_files.end());
   std::sort(b_files.begin(), b_files.end());
   EXPECT_EQ(a_files, b_files) << "no temporary files left, no episode missing";
-  for (const auto& f : a_files) {
-    if (f.size() > 4 && f.substr(f.size() - 4) == ".mp4") {
-      EXPECT_EQ(probe(fs::path(whole) / f).frames, probe(fs::path(resumed) / f).frames) << f;
-    } else {
-      EXPECT_TRUE(slurp(fs::path(whole) / f) == slurp(fs::path(resumed) / f)) << f << " differs";
-    }
-  }
+  // Videos too: the encoding is bit-exact (replay/dataset/video_writer.h).
+  for (const auto& f : a_files) EXPECT_TRUE(slurp(fs::path(whole) / f) == slurp(fs::path(resumed) / f)) << f << " differs";
 }
 
 TEST(DatasetExport, RefusesAFolderHoldingAnotherExport) {

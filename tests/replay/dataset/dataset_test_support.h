@@ -81,7 +81,7 @@ inline json readParquet(const std::string& path, std::string& skip) {
 // ffprobe's frame count, frame rate, size and frame times of a video.
 struct Probe {
   int frames = 0, width = 0, height = 0;
-  std::string rate;
+  std::string rate, codec, pix_fmt;
   std::vector<double> pts;
 };
 
@@ -89,13 +89,15 @@ inline Probe probe(const fs::path& video) {
   Probe p;
   std::string out;
   EXPECT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=width,height,r_frame_rate,nb_read_frames -of json " + test::shellQuote(video.string()), out), 0)
+                      "stream=width,height,r_frame_rate,nb_read_frames,codec_name,pix_fmt -of json " + test::shellQuote(video.string()), out), 0)
       << out;
   const json j = json::parse(out.substr(out.find('{')));
   const json& s = j.at("streams").at(0);
   p.width = s.at("width");
   p.height = s.at("height");
   p.rate = s.at("r_frame_rate");
+  p.codec = s.at("codec_name");
+  p.pix_fmt = s.at("pix_fmt");
   p.frames = std::stoi(s.at("nb_read_frames").get<std::string>());
   EXPECT_EQ(test::run("ffprobe -v error -select_streams v:0 -show_entries frame=pts_time -of csv=p=0 " +
                       test::shellQuote(video.string()), out), 0);

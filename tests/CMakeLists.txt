@@ -47,6 +47,7 @@ add_executable(egotwin_tests
   replay/cli/cli_replay_test.cc
   replay/log/log_io_test.cc
   replay/dataset/parquet_writer_test.cc
+  replay/dataset/feature_stats_test.cc
   replay/dataset/video_writer_test.cc
   replay/log/timeline_test.cc
   replay/log/importers_test.cc
@@ -76,6 +77,13 @@ foreach(file package.json package-lock.json read_parquet.mjs read_parquet_arrow.
 endforeach()
 set_source_files_properties(replay/dataset/parquet_writer_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
+# LeRobot's own compute_stats checks replay/dataset/feature_stats: a Python
+# with lerobot 0.6.1 (EGOTWIN_LEROBOT_PYTHON) and a folder holding lerobot
+# 0.3.3 for v2.1 (EGOTWIN_LEROBOT_V21_PATH), at configure or at run time.
+set(EGOTWIN_LEROBOT_PYTHON "" CACHE FILEPATH "Python with lerobot 0.6.1 for the statistics test")
+set(EGOTWIN_LEROBOT_V21_PATH "" CACHE PATH "Folder holding lerobot 0.3.3, put first on that Python's path")
+set_source_files_properties(replay/dataset/feature_stats_test.cc PROPERTIES COMPILE_DEFINITIONS
+  "EGOTWIN_STATS_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/dataset/lerobot_stats_reference.py\";EGOTWIN_LEROBOT_PYTHON_DEFAULT=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_LEROBOT_V21_PATH_DEFAULT=\"${EGOTWIN_LEROBOT_V21_PATH}\"")
 # The replay and audit outputs of the code before the refactor, compared on every bundled log.
 set_source_files_properties(replay/cli/outputs_unchanged_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_OUTPUT_REFERENCES=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/cli/reference\"")

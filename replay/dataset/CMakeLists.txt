@@ -3,6 +3,7 @@
 # (render/CMakeLists.txt); without it only the writers are built.
 add_library(egotwin_dataset
   aloha_writer.cc
+  feature_stats.cc
   parquet_footer.cc
   parquet_format.cc
   parquet_schema.cc
@@ -17,3 +18,6 @@ target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBHDF5)
 if(EGOTWIN_WITH_EGL)
   target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc lerobot_writer.cc render_job.cc)
 endif()
+# LeRobot's statistics reproduced rounding for rounding (feature_stats.cc):
+# no fused multiply-adds.
+set_source_files_properties(feature_stats.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -164,7 +164,7 @@ struct DatasetExport::Impl {
       next_index += T;
       ep.task = taskIndex(task);
       if (lerobot()) {
-        ep.lerobot = std::make_unique<LeRobotEpisode>(out, ep.index, ep.first_index, ep.task, columns->schema(),
+        ep.lerobot = std::make_unique<LeRobotEpisode>(out, ep.index, T, ep.first_index, ep.task, columns->schema(),
                                                       cameras, sizes, codec, options.fps);
       } else {
         std::vector<AlohaCamera> cams;

@@ -39,85 +39,8 @@ fs::path leRobotVideoPath(const fs::path& root, std::size_t e, const std::string
          ("episode_" + padded(e, 6) + ".mp4");
 }
 
-void FeatureStats::add(const float* v, std::size_t n) {
-  if (min.empty()) {
-    min.assign(n, INFINITY);
-    max.assign(n, -INFINITY);
-    sum.assign(n, 0);
-    sumsq.assign(n, 0);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    min[i] = std::min(min[i], double(v[i]));
-    max[i] = std::max(max[i], double(v[i]));
-    sum[i] += v[i];
-    sumsq[i] += double(v[i]) * v[i];
-  }
-  ++count;
-}
-
-void FeatureStats::addScalar(double v) {
-  const float f = static_cast<float>(v);
-  add(&f, 1);
-}
-
-json FeatureStats::toJson(std::size_t rows) const {
-  json j;
-  std::vector<double> mean(sum.size()), sd(sum.size());
-  for (std::size_t i = 0; i < sum.size(); ++i) {
-    mean[i] = sum[i] / double(count);
-    sd[i] = std::sqrt(std::max(0.0, sumsq[i] / double(count) - mean[i] * mean[i]));
-  }
-  auto shaped = [rows](const std::vector<double>& v) {
-    if (rows == 0 || v.size() % rows != 0) return json(v);
-    json m = json::array();
-    const std::size_t cols = v.size() / rows;
-    for (std::size_t r = 0; r < rows; ++r)
-      m.push_back(std::vector<double>(v.begin() + r * cols, v.begin() + (r + 1) * cols));
-    return m;
-  };
-  j["min"] = shaped(min);
-  j["max"] = shaped(max);
-  j["mean"] = shaped(mean);
-  j["std"] = shaped(sd);
-  j["count"] = {count};
-  return j;
-}
-
-void ImageStats::add(const render::Image& im) {
-  std::array<int, 3> lo{255, 255, 255}, hi{0, 0, 0};
-  std::array<std::uint64_t, 3> s{}, s2{};
-  for (std::size_t i = 0; i + 2 < im.data.size(); i += 3)
-    for (int c = 0; c < 3; ++c) {
-      const int v = im.data[i + c];
-      lo[c] = std::min(lo[c], v);
-      hi[c] = std::max(hi[c], v);
-      s[c] += v;
-      s2[c] += std::uint64_t(v) * v;
-    }
-  for (int c = 0; c < 3; ++c) {
-    min[c] = std::min(min[c], lo[c] / 255.0);
-    max[c] = std::max(max[c], hi[c] / 255.0);
-    sum[c] += s[c] / 255.0;
-    sumsq[c] += s2[c] / (255.0 * 255.0);
-  }
-  pixels += im.data.size() / 3;
-  ++frames;
-}
-
-json ImageStats::toJson() const {
-  auto shaped = [](const std::array<double, 3>& v) {
-    return json::array({{{v[0]}}, {{v[1]}}, {{v[2]}}});
-  };
-  std::array<double, 3> mean{}, sd{};
-  for (int c = 0; c < 3; ++c) {
-    mean[c] = sum[c] / double(pixels);
-    sd[c] = std::sqrt(std::max(0.0, sumsq[c] / double(pixels) - mean[c] * mean[c]));
-  }
-  return {{"min", shaped(min)}, {"max", shaped(max)}, {"mean", shaped(mean)}, {"std", shaped(sd)},
-          {"count", {frames}}};
-}
-
-LeRobotEpisode::LeRobotEpisode(const fs::path& root, std::size_t index, std::size_t first_index, std::size_t task,
+LeRobotEpisode::LeRobotEpisode(const fs::path& root, std::size_t index, std::size_t length, std::size_t first_index,
+                               std::size_t task,
                                const ParquetSchema& schema, const std::vector<std::string>& cameras,
                                const std::vector<std::pair<int, int>>& sizes, const VideoCodec& codec, double fps)
     : index_(index), first_index_(first_index), task_(task), fps_(fps), cameras_(cameras) {
@@ -128,7 +51,13 @@ LeRobotEpisode::LeRobotEpisode(const fs::path& root, std::size_t index, std::siz
     videos_.push_back(std::make_unique<Mp4Writer>(leRobotVideoPath(root, index, cameras[c]).string(), fps, codec));
     videos_.back()->open(sizes[c].first, sizes[c].second);
   }
-  image_stats_.resize(cameras.size());
+  image_stats_.assign(cameras.size(), ImageColumn(length));
+}
+
+FeatureColumn& LeRobotEpisode::column(const std::string& name, StatType type, std::vector<std::size_t> shape) {
+  auto it = stats_.find(name);
+  if (it == stats_.end()) it = stats_.emplace(name, FeatureColumn(type, std::move(shape))).first;
+  return it->second;
 }
 
 void LeRobotEpisode::append(std::size_t k, const EpisodeRow& r, float wrist_valid, const std::string& subtask,
@@ -136,19 +65,22 @@ void LeRobotEpisode::append(std::size_t k, const EpisodeRow& r, float wrist_vali
   const float timestamp = static_cast<float>(static_cast<double>(k) / fps_);
   parquet_->appendRow({r.state, r.arm, r.action, r.tokens, wrist_valid, subtask, timestamp, std::int64_t(k),
                        std::int64_t(index_), std::int64_t(first_index_ + k), std::int64_t(task_)});
-  stats_["observation.state"].add(r.state.data(), r.state.size());
-  stats_["observation.arm_q"].add(r.arm.data(), r.arm.size());
-  stats_["action"].add(r.action.data(), r.action.size());
-  stats_["action.interleaved"].add(r.tokens.data(), r.tokens.size());
-  stats_["observation.wrist_valid"].add(&wrist_valid, 1);
-  stats_["timestamp"].add(&timestamp, 1);
-  stats_["frame_index"].addScalar(double(k));
-  stats_["episode_index"].addScalar(double(index_));
-  stats_["index"].addScalar(double(first_index_ + k));
-  stats_["task_index"].addScalar(double(task_));
+  // The columns as LeRobot 0.3.3's episode buffer holds them: float32
+  // vectors, timestamps as the float64 frame_index / fps, int64 indices.
+  const auto f32 = StatType::kFloat32, i64 = StatType::kInt64;
+  column("observation.state", f32, {r.state.size()}).add(r.state.data());
+  column("observation.arm_q", f32, {r.arm.size()}).add(r.arm.data());
+  column("action", f32, {r.action.size()}).add(r.action.data());
+  column("action.interleaved", f32, {2, r.tokens.size() / 2}).add(r.tokens.data());
+  column("observation.wrist_valid", f32, {1}).add(&wrist_valid);
+  column("timestamp", StatType::kFloat64, {}).add(double(k) / fps_);
+  column("frame_index", i64, {}).add(double(k));
+  column("episode_index", i64, {}).add(double(index_));
+  column("index", i64, {}).add(double(first_index_ + k));
+  column("task_index", i64, {}).add(double(task_));
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     videos_[c]->add(*images[c]);
-    image_stats_[c].add(*images[c]);
+    image_stats_[c].add(k, *images[c]);
   }
 }
 
@@ -156,8 +88,10 @@ json LeRobotEpisode::finish() {
   parquet_->close();
   for (auto& v : videos_) v->finish();
   json stats;
-  for (std::size_t c = 0; c < cameras_.size(); ++c) stats[videoFeatureKey(cameras_[c])] = image_stats_[c].toJson();
-  for (const auto& [name, s] : stats_) stats[name] = s.toJson(name == "action.interleaved" ? 2 : 0);
+  const auto v21 = LeRobotStatsVersion::kV21;
+  for (std::size_t c = 0; c < cameras_.size(); ++c)
+    stats[videoFeatureKey(cameras_[c])] = image_stats_[c].compute(v21).toJson();
+  for (const auto& [name, s] : stats_) stats[name] = s.compute(v21).toJson();
   return stats;
 }
 

@@ -11,8 +11,6 @@
 // Called by the dataset export (replay/dataset/dataset_export.cc).
 #pragma once
 
-#include <array>
-#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -26,6 +24,7 @@
 
 #include "render/image.h"
 #include "replay/dataset/episode_features.h"
+#include "replay/dataset/feature_stats.h"
 #include "replay/dataset/parquet_writer.h"
 #include "replay/dataset/video_writer.h"
 
@@ -37,41 +36,23 @@ std::filesystem::path leRobotParquetPath(const std::filesystem::path& root, std:
 std::filesystem::path leRobotVideoPath(const std::filesystem::path& root, std::size_t episode,
                                        const std::string& camera);
 
-// Per-dimension min, max, mean, std (population) and count, as LeRobot's
-// episodes_stats.jsonl holds them.
-struct FeatureStats {
-  std::vector<double> min, max, sum, sumsq;
-  std::size_t count = 0;
-  void add(const float* v, std::size_t n);
-  void addScalar(double v);
-  // Each statistic shaped as the feature: flat, or `rows` rows (a matrix feature).
-  nlohmann::json toJson(std::size_t rows = 0) const;
-};
-
-// Per-channel statistics of a video feature over every pixel of every
-// frame, on [0, 1], shaped (3, 1, 1) as LeRobot writes image statistics.
-struct ImageStats {
-  std::array<double, 3> min{INFINITY, INFINITY, INFINITY}, max{-INFINITY, -INFINITY, -INFINITY}, sum{}, sumsq{};
-  std::size_t pixels = 0, frames = 0;
-  void add(const render::Image& im);
-  nlohmann::json toJson() const;
-};
-
 // One episode being written: its Parquet file, a video per camera (both
 // opened here) and its statistics.
 class LeRobotEpisode {
  public:
-  // `index`: the episode's; `first_index`: the dataset-wide index of its
+  // `index`: the episode's; `length`: its frame count (which frames the
+  // image statistics sample); `first_index`: the dataset-wide index of its
   // frame 0; `task`: its task_index. Throws std::runtime_error naming a
   // file that cannot be opened.
-  LeRobotEpisode(const std::filesystem::path& root, std::size_t index, std::size_t first_index, std::size_t task,
+  LeRobotEpisode(const std::filesystem::path& root, std::size_t index, std::size_t length, std::size_t first_index, std::size_t task,
                  const ParquetSchema& schema, const std::vector<std::string>& cameras,
                  const std::vector<std::pair<int, int>>& sizes, const VideoCodec& codec, double fps);
 
   // Frame k: its row and one image per camera, in the cameras' order.
   void append(std::size_t k, const EpisodeRow& r, float wrist_valid, const std::string& subtask,
               const std::vector<const render::Image*>& images);
-  // Closes the files (renamed into place); returns the statistics by feature.
+  // Closes the files (renamed into place); returns the statistics by
+  // feature, as LeRobot 0.3.3 computes them for episodes_stats.jsonl.
   nlohmann::json finish();
 
  private:
@@ -80,8 +61,9 @@ class LeRobotEpisode {
   std::vector<std::string> cameras_;
   std::unique_ptr<ParquetWriter> parquet_;
   std::vector<std::unique_ptr<Mp4Writer>> videos_;
-  std::map<std::string, FeatureStats> stats_;
-  std::vector<ImageStats> image_stats_;
+  FeatureColumn& column(const std::string& name, StatType type, std::vector<std::size_t> shape);
+  std::map<std::string, FeatureColumn> stats_;
+  std::vector<ImageColumn> image_stats_;
 };
 
 // What info.json says besides the episode counts.

@@ -3,6 +3,7 @@
 # (render/CMakeLists.txt); without it only the writers are built.
 add_library(egotwin_dataset
   aloha_writer.cc
+  feature_stats.cc
   parquet_footer.cc
   parquet_format.cc
   parquet_schema.cc
@@ -22,3 +23,6 @@ if(EGOTWIN_WITH_EGL)
   target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc dataset_merge.cc lerobot_v30_meta.cc lerobot_v30_writer.cc
                                          lerobot_writer.cc render_job.cc)
 endif()
+# LeRobot's statistics reproduced rounding for rounding (feature_stats.cc):
+# no fused multiply-adds.
+set_source_files_properties(feature_stats.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -177,9 +177,9 @@ struct DatasetExport::Impl {
           throw std::runtime_error(out.string() + " holds a finished dataset of " + std::to_string(episodes.size()) +
                                    " episodes; export the other logs into a new folder and join them with "
                                    "`egotwin merge`");
-        ep.lerobot = v30->beginEpisode(ep.index, ep.first_index, ep.task);
+        ep.lerobot = v30->beginEpisode(ep.index, T, ep.first_index, ep.task);
       } else if (lerobot()) {
-        ep.lerobot = std::make_unique<LeRobotEpisode>(leRobotV21Files(out, ep.index, cameras), ep.index,
+        ep.lerobot = std::make_unique<LeRobotEpisode>(leRobotV21Files(out, ep.index, cameras), ep.index, T,
                                                       ep.first_index, ep.task, columns->schema(), cameras, sizes,
                                                       codec, options.fps);
       } else {

@@ -222,7 +222,7 @@ json mergeDatasets(const std::vector<std::string>& inputs, const std::string& ou
       episode_offset += s.episodes.size();
       for (const auto& ep : s.episodes) frame_offset += ep.to_index - ep.from_index;
     }
-    merged.stats = aggregateStats(stats);
+    merged.stats = aggregateStatsJson(stats, /*fold=*/false);  // aggregate_datasets' aggregate_stats
     json identity = first.identity;
     identity.erase("shard");
     identity["merged_from"] = inputs;

@@ -151,23 +151,23 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
     }
 }
 
-std::unique_ptr<LeRobotEpisode> LeRobotV30Writer::beginEpisode(std::size_t index, std::size_t first_index,
-                                                               std::size_t task) {
+std::unique_ptr<LeRobotEpisode> LeRobotV30Writer::beginEpisode(std::size_t index, std::size_t length,
+                                                               std::size_t first_index, std::size_t task) {
   if (finished_) throw std::logic_error(root_.string() + ": the dataset is finished; merge exports instead");
   if (index != staged_.size())
     throw std::logic_error("LeRobot v3.0: episode " + std::to_string(index) + " staged after " +
                            std::to_string(staged_.size()));
   std::error_code ec;
   fs::remove_all(stagingDir(index), ec);
-  return std::make_unique<LeRobotEpisode>(stagedFiles(index), index, first_index, task, schema_, cameras_, sizes_,
-                                          codec_, fps_);
+  return std::make_unique<LeRobotEpisode>(stagedFiles(index), index, length, first_index, task, schema_, cameras_,
+                                          sizes_, codec_, fps_);
 }
 
 void LeRobotV30Writer::endEpisode(LeRobotEpisode& episode, const json& record, std::size_t first_index,
                                   std::size_t length) {
   StagedEpisode s;
   s.record = record;
-  s.stats = episode.finish();
+  s.stats = episode.finish(LeRobotStatsVersion::kV30);
   s.first_index = first_index;
   s.length = length;
   const EpisodeFiles files = stagedFiles(staged_.size());
@@ -254,7 +254,7 @@ void LeRobotV30Writer::finish(const std::vector<std::string>& tasks) {
   meta.episodes = layout;
   std::vector<json> per_episode;
   for (const auto& s : staged_) per_episode.push_back(s.stats);
-  meta.stats = aggregateStats(per_episode);
+  meta.stats = aggregateStatsJson(per_episode, /*fold=*/true);  // as a LeRobot recording leaves it
   writeLeRobotV30Meta(root_, meta);
   std::error_code ec;
   fs::remove_all(root_ / ".staging", ec);

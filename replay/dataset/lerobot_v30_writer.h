@@ -100,8 +100,10 @@ class LeRobotV30Writer {
   bool finished() const { return finished_; }
 
   // The files of episode `index` under the staging, open for frames.
-  std::unique_ptr<LeRobotEpisode> beginEpisode(std::size_t index, std::size_t first_index, std::size_t task);
+  std::unique_ptr<LeRobotEpisode> beginEpisode(std::size_t index, std::size_t length, std::size_t first_index,
+                                               std::size_t task);
   // Closes the episode's files and writes its episode.json: it is whole.
+  // Its statistics are LeRobot 0.6.1's (feature_stats.h).
   void endEpisode(LeRobotEpisode& episode, const nlohmann::json& record, std::size_t first_index,
                   std::size_t length);
 

@@ -47,6 +47,7 @@ add_executable(egotwin_tests
   replay/cli/cli_replay_test.cc
   replay/log/log_io_test.cc
   replay/dataset/parquet_writer_test.cc
+  replay/dataset/parquet_readback_test.cc
   replay/dataset/video_writer_test.cc
   replay/log/timeline_test.cc
   replay/log/importers_test.cc
@@ -76,6 +77,12 @@ foreach(file package.json package-lock.json read_parquet.mjs read_parquet_arrow.
 endforeach()
 set_source_files_properties(replay/dataset/parquet_writer_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
+# A python with pyarrow and HF datasets reads our Parquet files back
+# (tests/support/readers_python.h); $EGOTWIN_PYTHON overrides it, and without
+# either those tests skip.
+set(EGOTWIN_PYTHON "" CACHE FILEPATH "A python with pyarrow and datasets, for the Parquet read-back tests")
+set_property(SOURCE replay/dataset/parquet_writer_test.cc replay/dataset/parquet_readback_test.cc
+  APPEND PROPERTY COMPILE_DEFINITIONS "EGOTWIN_PYTHON_DEFAULT=\"${EGOTWIN_PYTHON}\"")
 # The replay and audit outputs of the code before the refactor, compared on every bundled log.
 set_source_files_properties(replay/cli/outputs_unchanged_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_OUTPUT_REFERENCES=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/cli/reference\"")

@@ -3,6 +3,7 @@
 # (render/CMakeLists.txt); without it only the writers are built.
 add_library(egotwin_dataset
   aloha_writer.cc
+  arrow_schema.cc
   parquet_footer.cc
   parquet_format.cc
   parquet_schema.cc

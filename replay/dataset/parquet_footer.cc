@@ -2,14 +2,29 @@
 // (parquet.thrift field ids in the calls below).
 #include <limits>
 
+#include "replay/dataset/arrow_schema.h"
 #include "replay/dataset/parquet_format.h"
 
 namespace egotwin::replay::parquet {
 
 namespace {
 
-// SchemaElement list: the root, then per column its element (lists: a
-// `required group <name> (LIST) { repeated group list { ... } }` per level).
+// The leaf's type, repetition and name; a string gets both annotations.
+void writeLeaf(CompactWriter& t, std::int32_t physical_type, const std::string& name) {
+  t.i32Field(1, physical_type);
+  t.i32Field(3, kOptional);
+  t.binaryField(4, name);
+  if (physical_type == kTypeByteArray) {
+    t.i32Field(6, kConvertedUtf8);
+    t.structField(10);
+    t.structField(kLogicalString);
+    t.endStruct();
+    t.endStruct();
+  }
+}
+
+// SchemaElement list: the root, then per column its element (lists: an
+// `optional group <name> (LIST) { repeated group list { ... } }` per level).
 void writeSchema(CompactWriter& t, const ParquetSchema& schema) {
   std::size_t schema_elements = 1;
   for (const auto& c : schema.columns()) schema_elements += 1 + 2 * listDepth(c);
@@ -21,10 +36,10 @@ void writeSchema(CompactWriter& t, const ParquetSchema& schema) {
   for (const auto& c : schema.columns()) {
     t.beginStruct();
     if (listDepth(c) > 0) {
-      // Per level `required group <name> (LIST) { repeated group list { ... } }`;
+      // Per level `optional group <name> (LIST) { repeated group list { ... } }`;
       // an inner level's group is its outer level's element.
       for (int level = 0; level < listDepth(c); ++level) {
-        t.i32Field(3, kRequired);
+        t.i32Field(3, kOptional);
         t.binaryField(4, level == 0 ? c.name : "element");
         t.i32Field(5, 1);
         t.i32Field(6, kConvertedList);
@@ -40,20 +55,9 @@ void writeSchema(CompactWriter& t, const ParquetSchema& schema) {
         t.endStruct();
         t.beginStruct();
       }
-      t.i32Field(1, kTypeFloat);
-      t.i32Field(3, kRequired);
-      t.binaryField(4, "element");
+      writeLeaf(t, physicalType(c.type), "element");
     } else {
-      t.i32Field(1, physicalType(c.type));
-      t.i32Field(3, kRequired);
-      t.binaryField(4, c.name);
-      if (c.type == ParquetType::kString) {
-        t.i32Field(6, kConvertedUtf8);
-        t.structField(10);
-        t.structField(kLogicalString);
-        t.endStruct();
-        t.endStruct();
-      }
+      writeLeaf(t, physicalType(c.type), c.name);
     }
     t.endStruct();
   }
@@ -61,14 +65,13 @@ void writeSchema(CompactWriter& t, const ParquetSchema& schema) {
 
 // One ColumnChunk with its ColumnMetaData and Statistics.
 void writeColumnChunk(CompactWriter& t, const ColumnChunkRecord& chunk, const ParquetColumn& column) {
-  const bool list = column.type == ParquetType::kFloat32List;
   t.beginStruct();  // ColumnChunk
   t.i64Field(2, static_cast<std::int64_t>(chunk.data_page_offset));
   t.structField(3);  // ColumnMetaData
   t.i32Field(1, physicalType(column.type));
-  t.listField(2, CompactWriter::kI32, list ? 2 : 1);
+  t.listField(2, CompactWriter::kI32, 2);  // values PLAIN, levels RLE
   t.i32Element(kEncodingPlain);
-  if (list) t.i32Element(kEncodingRle);
+  t.i32Element(kEncodingRle);
   const int depth = listDepth(column);
   t.listField(3, CompactWriter::kBinary, 1 + 2 * depth);
   t.binaryElement(column.name);
@@ -119,9 +122,12 @@ std::string fileMetaData(const ParquetSchema& schema, const std::vector<RowGroup
   t.i64Field(3, static_cast<std::int64_t>(rows));
   t.listField(4, CompactWriter::kStruct, row_groups.size());
   for (std::size_t g = 0; g < row_groups.size(); ++g) writeRowGroup(t, row_groups[g], g, schema);
-  if (!options.metadata.empty()) {
-    t.listField(5, CompactWriter::kStruct, options.metadata.size());
-    for (const auto& [key, value] : options.metadata) {
+  // ARROW:schema first, as pyarrow puts it; then the caller's entries.
+  std::vector<std::pair<std::string, std::string>> metadata = {{"ARROW:schema", arrowSchemaMetadata(schema)}};
+  metadata.insert(metadata.end(), options.metadata.begin(), options.metadata.end());
+  {
+    t.listField(5, CompactWriter::kStruct, metadata.size());
+    for (const auto& [key, value] : metadata) {
       t.beginStruct();
       t.binaryField(1, key);
       t.binaryField(2, value);

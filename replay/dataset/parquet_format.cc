@@ -31,6 +31,7 @@ std::int32_t physicalType(ParquetType type) {
     case ParquetType::kBool: return kTypeBoolean;
     case ParquetType::kString: return kTypeByteArray;
     case ParquetType::kFloat32List: return kTypeFloat;
+    case ParquetType::kStringList: return kTypeByteArray;
   }
   return kTypeInt64;
 }
@@ -95,6 +96,7 @@ void setMinMax(ColumnChunkRecord& record, ParquetType type, const ChunkStatistic
       appendLittleEndian(hi, doubleBits(s.float_max == 0 ? 0.0 : s.float_max), 8);
       break;
     case ParquetType::kString:
+    case ParquetType::kStringList:
       lo = s.string_min;
       hi = s.string_max;
       break;

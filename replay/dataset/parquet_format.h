@@ -19,7 +19,7 @@ namespace egotwin::replay::parquet {
 // Enum values of the Apache Parquet format (parquet.thrift).
 constexpr std::int32_t kTypeBoolean = 0, kTypeInt32 = 1, kTypeInt64 = 2, kTypeFloat = 4, kTypeDouble = 5,
                        kTypeByteArray = 6;
-constexpr std::int32_t kRequired = 0, kRepeated = 2;
+constexpr std::int32_t kRequired = 0, kOptional = 1, kRepeated = 2;
 constexpr std::int32_t kConvertedUtf8 = 0, kConvertedList = 3;
 constexpr std::int32_t kEncodingPlain = 0, kEncodingRle = 3;
 constexpr std::int32_t kPageData = 0;
@@ -140,15 +140,22 @@ class CompactWriter {
   std::vector<std::int16_t> last_ids_;
 };
 
-// Levels (all 0 or 1 here, so bit width 1) in the RLE/bit-packed hybrid, as
-// RLE runs only, behind the 4-byte length a data page v1 puts first.
+// Levels (at most 5 here, so a run's value fits one byte whatever the bit
+// width) in the RLE/bit-packed hybrid, as RLE runs only, behind the 4-byte
+// length a data page v1 puts first.
 std::string encodeLevels(const std::vector<std::uint8_t>& levels);
+
+inline bool isList(ParquetType type) { return type == ParquetType::kFloat32List || type == ParquetType::kStringList; }
 
 // How many LIST levels wrap the column's values: 0 flat, 1 a list, 2 a matrix.
 inline int listDepth(const ParquetColumn& c) {
-  if (c.type != ParquetType::kFloat32List) return 0;
+  if (!isList(c.type)) return 0;
   return c.matrix_rows > 0 ? 2 : 1;
 }
+
+// The definition level of a present value: every element on the path is
+// optional (one level each), every LIST adds its repeated group (one more).
+inline int maxDefinitionLevel(const ParquetColumn& c) { return 1 + 2 * listDepth(c); }
 
 // The physical type (kType*) a column's values are written as.
 std::int32_t physicalType(ParquetType type);

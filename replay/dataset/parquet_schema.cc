@@ -16,6 +16,7 @@ const char* toString(ParquetType type) {
     case ParquetType::kBool: return "bool";
     case ParquetType::kString: return "string";
     case ParquetType::kFloat32List: return "list<float32>";
+    case ParquetType::kStringList: return "list<string>";
   }
   return "?";
 }
@@ -65,6 +66,9 @@ std::string huggingfaceFeatures(const ParquetSchema& schema) {
       nlohmann::ordered_json value = {{"dtype", "float32"}, {"_type", "Value"}};
       features[c.name] = {
           {"feature", value}, {"length", c.list_length > 0 ? c.list_length : -1}, {"_type", "Sequence"}};
+    } else if (c.type == ParquetType::kStringList) {
+      nlohmann::ordered_json value = {{"dtype", "string"}, {"_type", "Value"}};
+      features[c.name] = {{"feature", value}, {"length", -1}, {"_type", "Sequence"}};
     } else {
       features[c.name] = {{"dtype", toString(c.type)}, {"_type", "Value"}};
     }

@@ -33,8 +33,8 @@ struct ParquetWriter::ColumnBuffer {
   ParquetColumn column;
   // The page being filled.
   std::string values;                  // PLAIN-encoded
-  std::vector<std::uint8_t> rep, def;  // lists only: a level pair per element, one per empty list
-  std::size_t page_values = 0;         // values, or level pairs for lists
+  std::vector<std::uint8_t> rep, def;  // a level pair per value, one per empty list (rep for lists only)
+  std::size_t page_values = 0;         // level pairs
   std::size_t page_rows = 0;
   int bool_bits = 0;  // bits used in values' last byte (kBool)
   // The row group's finished pages, header and data each.
@@ -42,7 +42,38 @@ struct ParquetWriter::ColumnBuffer {
   std::size_t chunk_values = 0;
   ChunkStatistics statistics;
 
-  bool isList() const { return column.type == ParquetType::kFloat32List; }
+  bool isList() const { return parquet::isList(column.type); }
+
+  void appendString(const std::string& v) {
+    appendLittleEndian(values, v.size(), 4);
+    values += v;
+    statistics.addString(v);
+  }
+
+  // A list's values: repetition 0 starts the row; in a matrix 1 starts an
+  // inner list and 2 continues one, in a flat list 1 continues it. Every
+  // value is present (the maximum definition level); an empty list is one
+  // level pair, definition 1 (the list there, no element).
+  template <typename T, typename AppendValue>
+  void appendList(const std::vector<T>& v, AppendValue appendValue) {
+    const auto present = static_cast<std::uint8_t>(parquet::maxDefinitionLevel(column));
+    if (v.empty()) {
+      rep.push_back(0);
+      def.push_back(1);
+      ++page_values;
+    }
+    const std::size_t cols = column.matrix_rows > 0 ? v.size() / column.matrix_rows : 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (cols > 0)
+        rep.push_back(i == 0 ? 0 : (i % cols == 0 ? 1 : 2));
+      else
+        rep.push_back(i == 0 ? 0 : 1);
+      def.push_back(present);
+      appendValue(v[i]);
+    }
+    page_values += v.size();
+    ++page_rows;
+  }
 
   void append(const ParquetValue& value) {
     switch (column.type) {
@@ -78,40 +109,18 @@ struct ParquetWriter::ColumnBuffer {
         statistics.addInt(v ? 1 : 0);
         break;
       }
-      case ParquetType::kString: {
-        const auto& v = std::get<std::string>(value);
-        appendLittleEndian(values, v.size(), 4);
-        values += v;
-        statistics.addString(v);
-        break;
-      }
-      case ParquetType::kFloat32List: {
-        const auto& v = std::get<std::vector<float>>(value);
-        if (v.empty()) {
-          // Repetition 0 starts a row; definition 0 says the list holds nothing.
-          rep.push_back(0);
-          def.push_back(0);
-          ++page_values;
-        }
-        // A matrix's values: repetition 1 starts an inner list, 2 continues
-        // one; definition 2 (both lists present) for every value.
-        const std::size_t cols = column.matrix_rows > 0 ? v.size() / column.matrix_rows : 0;
-        for (std::size_t i = 0; i < v.size(); ++i) {
-          if (cols > 0) {
-            rep.push_back(i == 0 ? 0 : (i % cols == 0 ? 1 : 2));
-            def.push_back(2);
-          } else {
-            rep.push_back(i == 0 ? 0 : 1);
-            def.push_back(1);
-          }
-          appendLittleEndian(values, floatBits(v[i]), 4);
-          statistics.addFloat(v[i]);
-        }
-        page_values += v.size();
-        ++page_rows;
+      case ParquetType::kString: appendString(std::get<std::string>(value)); break;
+      case ParquetType::kFloat32List:
+        appendList(std::get<std::vector<float>>(value), [this](float v) {
+          appendLittleEndian(values, floatBits(v), 4);
+          statistics.addFloat(v);
+        });
         return;
-      }
+      case ParquetType::kStringList:
+        appendList(std::get<std::vector<std::string>>(value), [this](const std::string& v) { appendString(v); });
+        return;
     }
+    def.push_back(1);  // a flat value, present
     ++page_values;
     ++page_rows;
   }
@@ -121,7 +130,8 @@ struct ParquetWriter::ColumnBuffer {
   void finishPage() {
     if (page_rows == 0) return;
     std::string data;
-    if (isList()) data = encodeLevels(rep) + encodeLevels(def);
+    if (isList()) data = encodeLevels(rep);
+    data += encodeLevels(def);
     data += values;
     if (data.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
       throw std::runtime_error("column '" + column.name + "': a data page past 2 GiB");
@@ -153,7 +163,9 @@ ParquetWriter::ParquetWriter(std::string path, ParquetSchema schema, ParquetWrit
   if (schema_.size() == 0) throw std::invalid_argument(path_ + ": a parquet schema needs a column");
   std::set<std::string> keys;
   for (const auto& [key, value] : options_.metadata)
-    if (!keys.insert(key).second)
+    if (key == "ARROW:schema")
+      throw std::invalid_argument(path_ + ": parquet metadata key 'ARROW:schema' is the writer's own");
+    else if (!keys.insert(key).second)
       throw std::invalid_argument(path_ + ": parquet metadata key '" + key + "' given twice");
   for (const auto& column : schema_.columns()) {
     buffers_.push_back(std::make_unique<ColumnBuffer>());
@@ -211,6 +223,11 @@ void ParquetWriter::appendRow(const std::vector<ParquetValue>& row) {
     }
     if (column.type == ParquetType::kString && !isUtf8(std::get<std::string>(row[c])))
       throw std::invalid_argument(what + ": not UTF-8");
+    if (column.type == ParquetType::kStringList) {
+      const auto& list = std::get<std::vector<std::string>>(row[c]);
+      for (std::size_t i = 0; i < list.size(); ++i)
+        if (!isUtf8(list[i])) throw std::invalid_argument(what + ": element " + std::to_string(i) + " not UTF-8");
+    }
   }
   for (std::size_t c = 0; c < columns.size(); ++c) {
     auto& buffer = *buffers_[c];

@@ -28,29 +28,32 @@ namespace parquet {
 struct RowGroupRecord;  // parquet_format.h
 }
 
-// The column types we write, each REQUIRED (no nulls):
+// The column types we write, each OPTIONAL, list elements too, as pyarrow
+// writes the nullable fields HF `datasets` declares (its features only match
+// nullable fields); no value is ever null:
 //   kInt64, kInt32    INT64 / INT32, no logical type
 //   kFloat32, kFloat64 FLOAT / DOUBLE
 //   kBool             BOOLEAN
 //   kString           BYTE_ARRAY, logical type STRING (UTF-8, checked)
 //   kFloat32List      the standard three-level LIST of FLOAT:
-//                     `required group <name> (LIST) { repeated group list {
-//                     required float element; } }`, the layout pyarrow
-//                     writes for list<float32> and fixed_size_list<float32>
-//                     (whose element is optional: ours is never null).
+//                     `optional group <name> (LIST) { repeated group list {
+//                     optional float element; } }`, the layout pyarrow
+//                     writes for list<float32> and fixed_size_list<float32>.
 //                     With matrix_rows > 0 the same LIST nested twice,
 //                     list<list<float32>>: a fixed [rows, cols] array, as
 //                     HF `datasets` stores an Array2D (its storage type is
 //                     nested lists) and LeRobot a feature of shape [rows, cols].
-enum class ParquetType { kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List };
-const char* toString(ParquetType type);  // "int64", "int32", "float32", ..., "list<float32>"
+//   kStringList       the same LIST of STRING elements (list<string>).
+enum class ParquetType { kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List, kStringList };
+const char* toString(ParquetType type);  // "int64", "int32", "float32", ..., "list<string>"
 
 struct ParquetColumn {
   std::string name;
   ParquetType type = ParquetType::kInt64;
   // kFloat32List: values in every row, checked on append; 0 for any number
   // (empty lists included). Parquet itself has no fixed-size list: the length
-  // reaches readers through huggingfaceFeatures() below.
+  // reaches readers through the ARROW:schema entry (arrow_schema.h) and
+  // huggingfaceFeatures() below.
   int list_length = 0;
   // kFloat32List: > 0 writes the values as matrix_rows lists of
   // list_length / matrix_rows each (addFloat32Matrix); 0 a flat list.
@@ -76,16 +79,18 @@ class ParquetSchema {
 };
 
 // One cell; its alternative must be the column's type exactly (an int32_t
-// is not taken for an int64 column). kFloat32List takes std::vector<float>.
-using ParquetValue =
-    std::variant<std::int64_t, std::int32_t, float, double, bool, std::string, std::vector<float>>;
+// is not taken for an int64 column). kFloat32List takes std::vector<float>,
+// kStringList std::vector<std::string>.
+using ParquetValue = std::variant<std::int64_t, std::int32_t, float, double, bool, std::string, std::vector<float>,
+                                  std::vector<std::string>>;
 
 struct ParquetWriteOptions {
   // Rows per row group; 0 puts every row in one group.
   std::size_t row_group_rows = 0;
   // A data page ends at the first row boundary past this many value bytes.
   std::size_t page_bytes = std::size_t{1} << 20;
-  // File key-value metadata, in this order (keys unique).
+  // File key-value metadata, in this order (keys unique), after the
+  // `ARROW:schema` entry the writer puts first (a key of that name is refused).
   std::vector<std::pair<std::string, std::string>> metadata;
   std::string created_by = "egotwin version 0.1.0";
 };
@@ -141,9 +146,10 @@ class ParquetWriter {
 // The "huggingface" metadata value that HF `datasets` (and so LeRobot)
 // turns back into Features: {"info": {"features": {name: ...}}} in schema
 // order, Value(dtype) for scalars, Sequence(Value("float32"), length) for
-// lists (length -1 when variable), Array2D(shape, "float32") for matrices.
-// Without it `datasets` infers the features
-// from the Parquet types and every list comes back variable-length.
+// lists (length -1 when variable), Array2D(shape, "float32") for matrices,
+// Sequence(Value("string")) for string lists. `datasets` takes a feature from
+// it only where the feature's Arrow field equals the file's (as restored
+// from ARROW:schema); elsewhere it infers one from the Arrow type.
 std::string huggingfaceFeatures(const ParquetSchema& schema);
 
 }  // namespace egotwin::replay

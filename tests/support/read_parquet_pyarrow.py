@@ -1,6 +1,7 @@
 """Reads a Parquet file with pyarrow and writes what it found as JSON, in the
 shape tests/support/node/read_parquet.mjs writes (num_rows, columns), plus
-each column's Arrow type by name and nullability.
+each column's Arrow type by name (a fixed-size list as list<float32>[N]) and
+nullability.
 
     python3 read_parquet_pyarrow.py IN.parquet OUT.json
 
@@ -26,6 +27,8 @@ def bits64(x):
 def type_name(t):
     if pa.types.is_list(t) and pa.types.is_float32(t.value_type):
         return "list<float32>"
+    if pa.types.is_fixed_size_list(t) and pa.types.is_float32(t.value_type):
+        return "list<float32>[%d]" % t.list_size
     for name, test in (("int64", pa.types.is_int64), ("int32", pa.types.is_int32),
                        ("float32", pa.types.is_float32), ("float64", pa.types.is_float64),
                        ("bool", pa.types.is_boolean), ("string", pa.types.is_string)):
@@ -35,7 +38,7 @@ def type_name(t):
 
 
 def printer(t):
-    if pa.types.is_list(t):
+    if pa.types.is_list(t) or pa.types.is_fixed_size_list(t):
         inner = printer(t.value_type)
         return lambda v: [inner(x) for x in v]
     if pa.types.is_float32(t):

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/readers_python.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
@@ -249,18 +250,18 @@ json schemaElement(const std::string& name, json type, json repetition, json chi
 json everyTypeSchemaElements() {
   return json::array({
       schemaElement("schema", nullptr, nullptr, 8),
-      schemaElement("i64", "INT64", "REQUIRED"),
-      schemaElement("i32", "INT32", "REQUIRED"),
-      schemaElement("f32", "FLOAT", "REQUIRED"),
-      schemaElement("f64", "DOUBLE", "REQUIRED"),
-      schemaElement("flag", "BOOLEAN", "REQUIRED"),
-      schemaElement("text", "BYTE_ARRAY", "REQUIRED", nullptr, "UTF8", "STRING"),
-      schemaElement("ragged", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+      schemaElement("i64", "INT64", "OPTIONAL"),
+      schemaElement("i32", "INT32", "OPTIONAL"),
+      schemaElement("f32", "FLOAT", "OPTIONAL"),
+      schemaElement("f64", "DOUBLE", "OPTIONAL"),
+      schemaElement("flag", "BOOLEAN", "OPTIONAL"),
+      schemaElement("text", "BYTE_ARRAY", "OPTIONAL", nullptr, "UTF8", "STRING"),
+      schemaElement("ragged", nullptr, "OPTIONAL", 1, "LIST", "LIST"),
       schemaElement("list", nullptr, "REPEATED", 1),
-      schemaElement("element", "FLOAT", "REQUIRED"),
-      schemaElement("quad", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+      schemaElement("element", "FLOAT", "OPTIONAL"),
+      schemaElement("quad", nullptr, "OPTIONAL", 1, "LIST", "LIST"),
       schemaElement("list", nullptr, "REPEATED", 1),
-      schemaElement("element", "FLOAT", "REQUIRED"),
+      schemaElement("element", "FLOAT", "OPTIONAL"),
   });
 }
 
@@ -345,9 +346,12 @@ TEST(ParquetWriter, EveryColumnTypeReadsBackWithHyparquet) {
   ASSERT_FALSE(read.is_null());
   EXPECT_EQ(read.at("num_rows"), std::to_string(rows));
   EXPECT_EQ(read.at("created_by"), options.created_by);
-  EXPECT_EQ(
-      read.at("key_value_metadata"),
-      json::array({json::array({"note", "key-value metadata, kept in order"}), json::array({"empty", ""})}));
+  // The writer's ARROW:schema first (parquet_readback_test.cc reads it), then ours in order.
+  json kv = read.at("key_value_metadata");
+  ASSERT_FALSE(kv.empty());
+  EXPECT_EQ(kv[0][0], "ARROW:schema");
+  kv.erase(kv.begin());
+  EXPECT_EQ(kv, json::array({json::array({"note", "key-value metadata, kept in order"}), json::array({"empty", ""})}));
   EXPECT_EQ(read.at("schema"), everyTypeSchemaElements());
   expectEveryTypeValues(read, c);
 
@@ -432,16 +436,17 @@ TEST(ParquetWriter, LeRobotEpisodeReadsBackWithHyparquet) {
   expectValues(read, "index", frame, [](std::int64_t v) { return json(std::to_string(v + 1000)); });
   expectValues(read, "timestamp", frame,
                [&](std::int64_t v) { return json(hex32(static_cast<float>(v / fps))); });
-  EXPECT_EQ(read.at("schema")[1], schemaElement("observation.state", nullptr, "REQUIRED", 1, "LIST", "LIST"));
+  EXPECT_EQ(read.at("schema")[1], schemaElement("observation.state", nullptr, "OPTIONAL", 1, "LIST", "LIST"));
   EXPECT_EQ(read.at("row_groups")[0].at("columns")[0].at("path_in_schema"),
             json::array({"observation.state", "list", "element"}));
 
   // The features HF datasets stores in its own Parquet files
   // (datasets.Features.to_dict: Value and Sequence with _type), schema order.
   const json& kv = read.at("key_value_metadata");
-  ASSERT_EQ(kv.size(), 1u);
-  EXPECT_EQ(kv[0][0], "huggingface");
-  const json hf = json::parse(kv[0][1].get<std::string>());
+  ASSERT_EQ(kv.size(), 2u);
+  EXPECT_EQ(kv[0][0], "ARROW:schema");
+  EXPECT_EQ(kv[1][0], "huggingface");
+  const json hf = json::parse(kv[1][1].get<std::string>());
   const json value_f32 = {{"dtype", "float32"}, {"_type", "Value"}};
   const json value_i64 = {{"dtype", "int64"}, {"_type", "Value"}};
   const json want = {
@@ -455,7 +460,7 @@ TEST(ParquetWriter, LeRobotEpisodeReadsBackWithHyparquet) {
           {"index", value_i64},
           {"task_index", value_i64}}}}}};
   EXPECT_EQ(hf, want);
-  const auto ordered = nlohmann::ordered_json::parse(kv[0][1].get<std::string>());
+  const auto ordered = nlohmann::ordered_json::parse(kv[1][1].get<std::string>());
   std::vector<std::string> order;
   for (const auto& [name, feature] : ordered["info"]["features"].items()) order.push_back(name);
   EXPECT_EQ(order, (std::vector<std::string>{"observation.state", "action", "timestamp", "frame_index",
@@ -664,9 +669,12 @@ void expectEveryTypeReadsBackWith(const std::string& reader) {
   EXPECT_EQ(read.at("num_rows"), std::to_string(c.rows()));
   json types = json::array();
   const ParquetSchema schema = everyTypeSchema();
-  for (const auto& column : schema.columns()) types.push_back(toString(column.type));
+  // A fixed length comes back from the ARROW:schema entry as a fixed-size list.
+  for (const auto& column : schema.columns())
+    types.push_back(std::string(toString(column.type)) +
+                    (column.list_length > 0 ? "[" + std::to_string(column.list_length) + "]" : ""));
   EXPECT_EQ(read.at("types"), types);
-  EXPECT_EQ(read.at("nullable"), json(std::vector<bool>(schema.size(), false)));  // all REQUIRED
+  EXPECT_EQ(read.at("nullable"), json(std::vector<bool>(schema.size(), true)));  // all OPTIONAL
   expectEveryTypeValues(read, c);
 }
 
@@ -721,13 +729,13 @@ TEST(ParquetWriter, MatricesReadBackAsNestedListsWithBothReaders) {
   expectValues(read, "after", after, listOf);
   EXPECT_EQ(read.at("row_groups").size(), 4u);
   EXPECT_EQ(read.at("schema"),
-            json::array({schemaElement("schema", nullptr, nullptr, 3), schemaElement("frame_index", "INT64", "REQUIRED"),
-                         schemaElement("action.interleaved", nullptr, "REQUIRED", 1, "LIST", "LIST"),
+            json::array({schemaElement("schema", nullptr, nullptr, 3), schemaElement("frame_index", "INT64", "OPTIONAL"),
+                         schemaElement("action.interleaved", nullptr, "OPTIONAL", 1, "LIST", "LIST"),
                          schemaElement("list", nullptr, "REPEATED", 1),
-                         schemaElement("element", nullptr, "REQUIRED", 1, "LIST", "LIST"),
-                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "REQUIRED"),
-                         schemaElement("after", nullptr, "REQUIRED", 1, "LIST", "LIST"),
-                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "REQUIRED")}));
+                         schemaElement("element", nullptr, "OPTIONAL", 1, "LIST", "LIST"),
+                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "OPTIONAL"),
+                         schemaElement("after", nullptr, "OPTIONAL", 1, "LIST", "LIST"),
+                         schemaElement("list", nullptr, "REPEATED", 1), schemaElement("element", "FLOAT", "OPTIONAL")}));
   EXPECT_EQ(read.at("row_groups")[0].at("columns")[1].at("path_in_schema"),
             json::array({"action.interleaved", "list", "element", "list", "element"}));
   const json hf = json::parse(huggingfaceFeatures(schema));
@@ -750,13 +758,11 @@ TEST(ParquetWriter, MatricesReadBackAsNestedListsWithBothReaders) {
   for (std::size_t r = 0; r < rows; r += 37) EXPECT_EQ(values[r], nested(m[r])) << "row " << r;
 }
 
-// pyarrow, where it is installed (Debian 12 packages none): the reader HF
-// datasets and LeRobot use.
+// pyarrow, the reader HF datasets and LeRobot use (Debian 12 packages none:
+// EGOTWIN_PYTHON names a python that has it, tests/support/readers_python.h).
 TEST(ParquetWriter, EveryColumnTypeReadsBackWithPyarrow) {
-  std::string out;
-  if (test::run("python3 -c 'import pyarrow.parquet'", out) != 0)
-    GTEST_SKIP() << "pyarrow not installed for python3: the checks with hyparquet and arrow-rs stand alone";
-  expectEveryTypeReadsBackWith("python3 " +
+  EGOTWIN_REQUIRE_READERS_PYTHON();
+  expectEveryTypeReadsBackWith(shellQuote(test::readersPython().python) + " " +
                                shellQuote(test::assetsDir() + "/../tests/support/read_parquet_pyarrow.py"));
 }
 

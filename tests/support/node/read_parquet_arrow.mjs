@@ -1,7 +1,7 @@
 // Reads a Parquet file with arrow-rs's reader (the Rust `parquet` crate,
 // built to WebAssembly as parquet-wasm) and writes what it found as JSON, in
 // the shape of read_parquet.mjs's `num_rows` and `columns`, plus each
-// column's Arrow type and nullability.
+// column's Arrow type (a fixed-size list as list<float32>[N]) and nullability.
 //
 //   node read_parquet_arrow.mjs IN.parquet OUT.json
 //
@@ -32,6 +32,8 @@ function bits64(x) {
 const names = { Int64: 'int64', Int32: 'int32', Float32: 'float32', Float64: 'float64', Bool: 'bool', Utf8: 'string' }
 function typeName(type) {
   const s = String(type)
+  const fixed = /^FixedSizeList\[(\d+)\]<Float32>$/.exec(s)
+  if (fixed) return `list<float32>[${fixed[1]}]`
   return names[s] ?? (s === 'List<Float32>' ? 'list<float32>' : s)
 }
 function printer(type) {
@@ -39,7 +41,7 @@ function printer(type) {
   if (s === 'Float32') return bits32
   if (s === 'Float64') return bits64
   if (s === 'Int64') return (v) => v.toString()
-  if (s.startsWith('List<')) {
+  if (s.startsWith('List<') || s.startsWith('FixedSizeList[')) {
     const inner = printer(type.children[0].type)
     return (v) => Array.from(v.toArray(), inner)
   }

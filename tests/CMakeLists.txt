@@ -48,6 +48,7 @@ add_executable(egotwin_tests
   replay/log/log_io_test.cc
   replay/dataset/parquet_writer_test.cc
   replay/dataset/parquet_readback_test.cc
+  replay/dataset/parquet_reader_test.cc
   replay/dataset/video_writer_test.cc
   replay/log/timeline_test.cc
   replay/log/importers_test.cc
@@ -82,6 +83,7 @@ set_source_files_properties(replay/dataset/parquet_writer_test.cc PROPERTIES
 # either those tests skip.
 set(EGOTWIN_PYTHON "" CACHE FILEPATH "A python with pyarrow and datasets, for the Parquet read-back tests")
 set_property(SOURCE replay/dataset/parquet_writer_test.cc replay/dataset/parquet_readback_test.cc
+  replay/dataset/parquet_reader_test.cc
   APPEND PROPERTY COMPILE_DEFINITIONS "EGOTWIN_PYTHON_DEFAULT=\"${EGOTWIN_PYTHON}\"")
 # The replay and audit outputs of the code before the refactor, compared on every bundled log.
 set_source_files_properties(replay/cli/outputs_unchanged_test.cc PROPERTIES

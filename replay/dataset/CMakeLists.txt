@@ -6,6 +6,7 @@ add_library(egotwin_dataset
   arrow_schema.cc
   parquet_footer.cc
   parquet_format.cc
+  parquet_reader.cc
   parquet_schema.cc
   parquet_writer.cc
   video_writer.cc

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "replay/dataset/parquet_writer.h"
@@ -224,5 +225,26 @@ void setMinMax(ColumnChunkRecord& record, ParquetType type, const ChunkStatistic
 // their chunks, the key-value metadata, created_by and the column orders.
 std::string fileMetaData(const ParquetSchema& schema, const std::vector<RowGroupRecord>& row_groups,
                          std::uint64_t rows, const ParquetWriteOptions& options);
+
+// One value of Thrift's compact protocol as the reader decodes it: an
+// integer (bool, byte, i16, i32, i64), a binary, a list (or set), a map
+// (keys and values alternating in `items`), or a struct (fields by id).
+struct ThriftValue {
+  enum Kind { kInt, kDouble, kBinary, kList, kStruct } kind = kInt;
+  std::int64_t integer = 0;
+  std::string binary;
+  std::vector<ThriftValue> items;
+  std::vector<std::pair<std::int16_t, ThriftValue>> fields;
+
+  const ThriftValue* field(std::int16_t id) const {
+    for (const auto& [fid, v] : fields)
+      if (fid == id) return &v;
+    return nullptr;
+  }
+};
+
+// Decodes one struct at `pos` in `bytes`, moving `pos` past it; throws
+// std::runtime_error("...") on truncated or malformed input.
+ThriftValue readCompactStruct(std::string_view bytes, std::size_t& pos);
 
 }  // namespace egotwin::replay::parquet

@@ -33,7 +33,7 @@ struct ParquetWriter::ColumnBuffer {
   ParquetColumn column;
   // The page being filled.
   std::string values;                  // PLAIN-encoded
-  std::vector<std::uint8_t> rep, def;  // a level pair per value, one per empty list (rep for lists only)
+  std::vector<std::uint8_t> rep, def;  // lists: a level pair per value, one per empty list
   std::size_t page_values = 0;         // level pairs
   std::size_t page_rows = 0;
   int bool_bits = 0;  // bits used in values' last byte (kBool)
@@ -120,8 +120,7 @@ struct ParquetWriter::ColumnBuffer {
         appendList(std::get<std::vector<std::string>>(value), [this](const std::string& v) { appendString(v); });
         return;
     }
-    def.push_back(1);  // a flat value, present
-    ++page_values;
+    ++page_values;  // a flat value, present: definition level 1, written as one run
     ++page_rows;
   }
 
@@ -130,8 +129,10 @@ struct ParquetWriter::ColumnBuffer {
   void finishPage() {
     if (page_rows == 0) return;
     std::string data;
-    if (isList()) data = encodeLevels(rep);
-    data += encodeLevels(def);
+    if (isList())
+      data = encodeLevels(rep) + encodeLevels(def);
+    else
+      data = encodeLevels(std::vector<std::uint8_t>(page_values, 1));
     data += values;
     if (data.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
       throw std::runtime_error("column '" + column.name + "': a data page past 2 GiB");

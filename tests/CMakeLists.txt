@@ -48,6 +48,8 @@ add_executable(egotwin_tests
   replay/log/log_io_test.cc
   replay/dataset/parquet_writer_test.cc
   replay/dataset/feature_stats_test.cc
+  replay/dataset/parquet_readback_test.cc
+  replay/dataset/parquet_reader_test.cc
   replay/dataset/video_writer_test.cc
   replay/log/timeline_test.cc
   replay/log/importers_test.cc
@@ -84,6 +86,13 @@ set(EGOTWIN_LEROBOT_PYTHON "" CACHE FILEPATH "Python with lerobot 0.6.1 for the 
 set(EGOTWIN_LEROBOT_V21_PATH "" CACHE PATH "Folder holding lerobot 0.3.3, put first on that Python's path")
 set_source_files_properties(replay/dataset/feature_stats_test.cc PROPERTIES COMPILE_DEFINITIONS
   "EGOTWIN_STATS_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/dataset/lerobot_stats_reference.py\";EGOTWIN_LEROBOT_PYTHON_DEFAULT=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_LEROBOT_V21_PATH_DEFAULT=\"${EGOTWIN_LEROBOT_V21_PATH}\"")
+# A python with pyarrow and HF datasets reads our Parquet files back
+# (tests/support/readers_python.h); $EGOTWIN_PYTHON overrides it, and without
+# either those tests skip.
+set(EGOTWIN_PYTHON "" CACHE FILEPATH "A python with pyarrow and datasets, for the Parquet read-back tests")
+set_property(SOURCE replay/dataset/parquet_writer_test.cc replay/dataset/parquet_readback_test.cc
+  replay/dataset/parquet_reader_test.cc
+  APPEND PROPERTY COMPILE_DEFINITIONS "EGOTWIN_PYTHON_DEFAULT=\"${EGOTWIN_PYTHON}\"")
 # The replay and audit outputs of the code before the refactor, compared on every bundled log.
 set_source_files_properties(replay/cli/outputs_unchanged_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_OUTPUT_REFERENCES=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/cli/reference\"")

@@ -3,9 +3,11 @@
 # (render/CMakeLists.txt); without it only the writers are built.
 add_library(egotwin_dataset
   aloha_writer.cc
+  arrow_schema.cc
   feature_stats.cc
   parquet_footer.cc
   parquet_format.cc
+  parquet_reader.cc
   parquet_schema.cc
   parquet_writer.cc
   video_concat.cc

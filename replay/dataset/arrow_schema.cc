@@ -164,6 +164,16 @@ NodePtr columnField(const ParquetColumn& c) {
     case ParquetType::kBool: return field(c.name, kBool, table({}));
     case ParquetType::kString: return field(c.name, kUtf8, table({}));
     case ParquetType::kStringList: return listField(c.name, field("element", kUtf8, table({})));
+    case ParquetType::kFloat64List:
+    case ParquetType::kInt64List: {
+      // Nested lists as pyarrow types nested Python lists: list<...<element>>.
+      NodePtr f = c.type == ParquetType::kInt64List
+                      ? field("element", kInt, table({scalar(0, 4, 64), scalar(1, 1, 1)}))
+                      : field("element", kFloatingPoint, table({scalar(0, 2, kDouble)}));
+      const std::size_t depth = c.dims.empty() ? 1 : c.dims.size();
+      for (std::size_t level = 0; level < depth; ++level) f = listField(level + 1 == depth ? c.name : "element", f);
+      return f;
+    }
     case ParquetType::kFloat32List: break;
   }
   if (c.matrix_rows > 0) {

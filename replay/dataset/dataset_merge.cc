@@ -115,14 +115,12 @@ std::vector<Source> ordered(std::vector<Source> sources) {
 // Rewrites one data file's episode_index, index and task_index columns.
 void copyDataFile(const fs::path& from, const fs::path& to, std::size_t episode_offset, std::size_t frame_offset,
                   const std::vector<std::int64_t>& task_map) {
-  const ParquetTable table = readParquetTable(from.string());
+  const ParquetTable table = readParquet(from.string());
   const std::size_t e = table.schema.indexOf("episode_index"), i = table.schema.indexOf("index"),
                     t = table.schema.indexOf("task_index");
-  ParquetWriteOptions options;
-  for (const auto& kv : table.metadata)
-    if (kv.first != "ARROW:schema") options.metadata.push_back(kv);
-  ParquetWriter out(to.string(), table.schema, options);
-  for (auto row : table.rows) {
+  ParquetWriter out(to.string(), table.schema, table.writeOptions());
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    std::vector<ParquetValue> row = table.row(r);
     row[e] = std::get<std::int64_t>(row[e]) + std::int64_t(episode_offset);
     row[i] = std::get<std::int64_t>(row[i]) + std::int64_t(frame_offset);
     const auto old_task = std::get<std::int64_t>(row[t]);
@@ -171,9 +169,10 @@ json mergeDatasets(const std::vector<std::string>& inputs, const std::string& ou
       // task_index mapped to the merged one.
       std::vector<std::int64_t> task_map;
       const fs::path tasks_file = s.root / "meta" / "tasks.parquet";
-      const ParquetTable task_table = readParquetTable(tasks_file.string());
+      const ParquetTable task_table = readParquet(tasks_file.string());
       const std::size_t ti = task_table.schema.indexOf("task_index"), tt = task_table.schema.indexOf("task");
-      for (const auto& row : task_table.rows) {
+      for (std::size_t r = 0; r < task_table.rows(); ++r) {
+        const std::vector<ParquetValue> row = task_table.row(r);
         const auto index = std::get<std::int64_t>(row[ti]);
         const std::string& text = std::get<std::string>(row[tt]);
         if (index < 0 || index > 1000000)

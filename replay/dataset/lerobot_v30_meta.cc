@@ -58,7 +58,7 @@ void addColumn(ParquetSchema& schema, const std::string& name, const json& first
   } else if (first.is_boolean()) {
     schema.addColumn(name, ParquetType::kBool);
   } else if (first.is_number_integer() || first.is_number_unsigned() || first.is_null()) {
-    schema.addColumn(name, ParquetType::kInt64, /*nullable=*/true);
+    schema.addColumn(name, ParquetType::kInt64);
   } else if (first.is_number()) {
     schema.addColumn(name, ParquetType::kFloat64);
   } else if (first.is_array()) {
@@ -75,23 +75,23 @@ void addColumn(ParquetSchema& schema, const std::string& name, const json& first
 }
 
 ParquetValue cellOf(const ParquetColumn& column, const json& v) {
-  if (v.is_null()) return ParquetNull{};
+  if (v.is_null()) return std::int64_t{-1};  // no paired episode: -1, the table has no nulls
   switch (column.type) {
     case ParquetType::kString: return v.get<std::string>();
     case ParquetType::kBool: return v.get<bool>();
     case ParquetType::kInt64: return v.get<std::int64_t>();
     case ParquetType::kFloat64: return v.get<double>();
-    case ParquetType::kList:
-      if (column.element == ParquetType::kString) return v.get<std::vector<std::string>>();
-      if (column.element == ParquetType::kInt64) {
-        std::vector<std::int64_t> flat;
-        flatten(v, flat);
-        return flat;
-      } else {
-        std::vector<double> flat;
-        flatten(v, flat);
-        return flat;
-      }
+    case ParquetType::kStringList: return v.get<std::vector<std::string>>();
+    case ParquetType::kInt64List: {
+      std::vector<std::int64_t> flat;
+      flatten(v, flat);
+      return flat;
+    }
+    case ParquetType::kFloat64List: {
+      std::vector<double> flat;
+      flatten(v, flat);
+      return flat;
+    }
     default: break;
   }
   throw std::invalid_argument("episodes table: column '" + column.name + "' of an unexpected type");

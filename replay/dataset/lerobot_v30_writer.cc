@@ -230,9 +230,10 @@ void LeRobotV30Writer::finish(const std::vector<std::string>& tasks) {
   for (std::size_t e = 0; e < layout.size();) {
     const ChunkFile at = layout[e].data;
     ParquetWriter file(leRobotV30DataPath(root_, at).string(), schema_, po);
-    for (; e < layout.size() && layout[e].data == at; ++e)
-      forEachParquetRow(stagedFiles(e).parquet.string(), schema_,
-                        [&](const std::vector<ParquetValue>& row) { file.appendRow(row); });
+    for (; e < layout.size() && layout[e].data == at; ++e) {
+      const ParquetTable rows = readParquet(stagedFiles(e).parquet.string());
+      for (std::size_t r = 0; r < rows.rows(); ++r) file.appendRow(rows.row(r));
+    }
     file.close();
   }
   // Videos: each file's episodes joined in order.

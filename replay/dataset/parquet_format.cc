@@ -34,6 +34,8 @@ std::int32_t physicalType(ParquetType type) {
     case ParquetType::kString: return kTypeByteArray;
     case ParquetType::kFloat32List: return kTypeFloat;
     case ParquetType::kStringList: return kTypeByteArray;
+    case ParquetType::kFloat64List: return kTypeDouble;
+    case ParquetType::kInt64List: return kTypeInt64;
   }
   return kTypeInt64;
 }
@@ -76,6 +78,7 @@ void setMinMax(ColumnChunkRecord& record, ParquetType type, const ChunkStatistic
   auto& hi = record.max_value;
   switch (type) {
     case ParquetType::kInt64:
+    case ParquetType::kInt64List:
       appendLittleEndian(lo, static_cast<std::uint64_t>(s.int_min), 8);
       appendLittleEndian(hi, static_cast<std::uint64_t>(s.int_max), 8);
       break;
@@ -94,6 +97,7 @@ void setMinMax(ColumnChunkRecord& record, ParquetType type, const ChunkStatistic
       appendLittleEndian(hi, floatBits(s.float_max == 0 ? 0.0f : static_cast<float>(s.float_max)), 4);
       break;
     case ParquetType::kFloat64:
+    case ParquetType::kFloat64List:
       appendLittleEndian(lo, doubleBits(s.float_min == 0 ? -0.0 : s.float_min), 8);
       appendLittleEndian(hi, doubleBits(s.float_max == 0 ? 0.0 : s.float_max), 8);
       break;

@@ -141,16 +141,21 @@ class CompactWriter {
   std::vector<std::int16_t> last_ids_;
 };
 
-// Levels (at most 5 here, so a run's value fits one byte whatever the bit
+// Levels (at most 7 here, so a run's value fits one byte whatever the bit
 // width) in the RLE/bit-packed hybrid, as RLE runs only, behind the 4-byte
 // length a data page v1 puts first.
 std::string encodeLevels(const std::vector<std::uint8_t>& levels);
 
-inline bool isList(ParquetType type) { return type == ParquetType::kFloat32List || type == ParquetType::kStringList; }
+inline bool isList(ParquetType type) {
+  return type == ParquetType::kFloat32List || type == ParquetType::kStringList || type == ParquetType::kFloat64List ||
+         type == ParquetType::kInt64List;
+}
 
-// How many LIST levels wrap the column's values: 0 flat, 1 a list, 2 a matrix.
+// How many LIST levels wrap the column's values: 0 flat, 1 a list, 2 a
+// matrix, or as many as a nested list's dims.
 inline int listDepth(const ParquetColumn& c) {
   if (!isList(c.type)) return 0;
+  if (!c.dims.empty()) return static_cast<int>(c.dims.size());
   return c.matrix_rows > 0 ? 2 : 1;
 }
 

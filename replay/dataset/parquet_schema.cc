@@ -17,6 +17,8 @@ const char* toString(ParquetType type) {
     case ParquetType::kString: return "string";
     case ParquetType::kFloat32List: return "list<float32>";
     case ParquetType::kStringList: return "list<string>";
+    case ParquetType::kFloat64List: return "list<float64>";
+    case ParquetType::kInt64List: return "list<int64>";
   }
   return "?";
 }
@@ -25,7 +27,10 @@ ParquetSchema& ParquetSchema::addColumn(const std::string& name, ParquetType typ
   if (name.empty()) throw std::invalid_argument("parquet schema: a column needs a name");
   for (const auto& c : columns_)
     if (c.name == name) throw std::invalid_argument("parquet schema: column '" + name + "' is there already");
-  columns_.push_back({name, type, 0});
+  ParquetColumn column;
+  column.name = name;
+  column.type = type;
+  columns_.push_back(std::move(column));
   return *this;
 }
 
@@ -43,6 +48,23 @@ ParquetSchema& ParquetSchema::addFloat32List(const std::string& name, int length
                                 std::to_string(length) + ", expected >= 0 (0: any)");
   addColumn(name, ParquetType::kFloat32List);
   columns_.back().list_length = length;
+  return *this;
+}
+
+ParquetSchema& ParquetSchema::addList(const std::string& name, ParquetType element, std::vector<int> dims) {
+  for (int d : dims)
+    if (d <= 0) throw std::invalid_argument("parquet list column '" + name + "': nested sizes must be positive");
+  switch (element) {
+    case ParquetType::kFloat64: addColumn(name, ParquetType::kFloat64List); break;
+    case ParquetType::kInt64: addColumn(name, ParquetType::kInt64List); break;
+    case ParquetType::kString:
+      if (!dims.empty()) throw std::invalid_argument("parquet list column '" + name + "': strings are listed flat");
+      return addColumn(name, ParquetType::kStringList);
+    default:
+      throw std::invalid_argument("parquet list column '" + name + "': lists of " + toString(element) +
+                                  " are not written (float32: addFloat32List)");
+  }
+  columns_.back().dims = std::move(dims);
   return *this;
 }
 
@@ -69,6 +91,13 @@ std::string huggingfaceFeatures(const ParquetSchema& schema) {
     } else if (c.type == ParquetType::kStringList) {
       nlohmann::ordered_json value = {{"dtype", "string"}, {"_type", "Value"}};
       features[c.name] = {{"feature", value}, {"length", -1}, {"_type", "Sequence"}};
+    } else if (c.type == ParquetType::kFloat64List || c.type == ParquetType::kInt64List) {
+      // Sequences of sequences, innermost last, each of its fixed length.
+      nlohmann::ordered_json f = {{"dtype", c.type == ParquetType::kFloat64List ? "float64" : "int64"},
+                                  {"_type", "Value"}};
+      if (c.dims.empty()) f = {{"feature", f}, {"length", -1}, {"_type", "Sequence"}};
+      for (auto d = c.dims.rbegin(); d != c.dims.rend(); ++d) f = {{"feature", f}, {"length", *d}, {"_type", "Sequence"}};
+      features[c.name] = f;
     } else {
       features[c.name] = {{"dtype", toString(c.type)}, {"_type", "Value"}};
     }

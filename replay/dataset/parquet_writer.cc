@@ -63,11 +63,32 @@ struct ParquetWriter::ColumnBuffer {
       ++page_values;
     }
     const std::size_t cols = column.matrix_rows > 0 ? v.size() / column.matrix_rows : 0;
+    // Nested dims: value i repeats at the outermost level whose list it
+    // starts, level L starting a list where i is a multiple of the sizes
+    // inside it.
+    std::vector<std::size_t> inner;  // inner[L - 1]: values in a list of level L
+    for (std::size_t level = 1; level <= column.dims.size(); ++level) {
+      std::size_t n = 1;
+      for (std::size_t d = level; d < column.dims.size(); ++d) n *= static_cast<std::size_t>(column.dims[d]);
+      inner.push_back(n);
+    }
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (cols > 0)
+      if (!inner.empty()) {
+        std::uint8_t level = 0;
+        if (i > 0) {
+          level = static_cast<std::uint8_t>(inner.size());
+          for (std::size_t L = 1; L <= inner.size(); ++L)
+            if (i % inner[L - 1] == 0) {
+              level = static_cast<std::uint8_t>(L);
+              break;
+            }
+        }
+        rep.push_back(level);
+      } else if (cols > 0) {
         rep.push_back(i == 0 ? 0 : (i % cols == 0 ? 1 : 2));
-      else
+      } else {
         rep.push_back(i == 0 ? 0 : 1);
+      }
       def.push_back(present);
       appendValue(v[i]);
     }
@@ -118,6 +139,18 @@ struct ParquetWriter::ColumnBuffer {
         return;
       case ParquetType::kStringList:
         appendList(std::get<std::vector<std::string>>(value), [this](const std::string& v) { appendString(v); });
+        return;
+      case ParquetType::kFloat64List:
+        appendList(std::get<std::vector<double>>(value), [this](double v) {
+          appendLittleEndian(values, doubleBits(v), 8);
+          statistics.addFloat(v);
+        });
+        return;
+      case ParquetType::kInt64List:
+        appendList(std::get<std::vector<std::int64_t>>(value), [this](std::int64_t v) {
+          appendLittleEndian(values, static_cast<std::uint64_t>(v), 8);
+          statistics.addInt(v);
+        });
         return;
     }
     ++page_values;  // a flat value, present: definition level 1, written as one run
@@ -221,6 +254,14 @@ void ParquetWriter::appendRow(const std::vector<ParquetValue>& row) {
       if (n != static_cast<std::size_t>(column.list_length))
         throw std::invalid_argument(what + ": " + std::to_string(n) + " values, expected " +
                                     std::to_string(column.list_length));
+    }
+    if (!column.dims.empty()) {
+      std::size_t want = 1;
+      for (int d : column.dims) want *= static_cast<std::size_t>(d);
+      const std::size_t n = column.type == ParquetType::kFloat64List ? std::get<std::vector<double>>(row[c]).size()
+                                                                      : std::get<std::vector<std::int64_t>>(row[c]).size();
+      if (n != want)
+        throw std::invalid_argument(what + ": " + std::to_string(n) + " values, expected " + std::to_string(want));
     }
     if (column.type == ParquetType::kString && !isUtf8(std::get<std::string>(row[c])))
       throw std::invalid_argument(what + ": not UTF-8");

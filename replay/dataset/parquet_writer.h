@@ -44,7 +44,13 @@ struct RowGroupRecord;  // parquet_format.h
 //                     HF `datasets` stores an Array2D (its storage type is
 //                     nested lists) and LeRobot a feature of shape [rows, cols].
 //   kStringList       the same LIST of STRING elements (list<string>).
-enum class ParquetType { kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List, kStringList };
+//   kFloat64List, kInt64List  LISTs of DOUBLE / INT64: flat (list<double>),
+//                     or nested as the column's `dims` say, each level a
+//                     LIST (list<list<list<double>>> for dims {3, 1, 1}),
+//                     as pyarrow types nested Python lists of numbers.
+enum class ParquetType {
+  kInt64, kInt32, kFloat32, kFloat64, kBool, kString, kFloat32List, kStringList, kFloat64List, kInt64List
+};
 const char* toString(ParquetType type);  // "int64", "int32", "float32", ..., "list<string>"
 
 struct ParquetColumn {
@@ -58,6 +64,10 @@ struct ParquetColumn {
   // kFloat32List: > 0 writes the values as matrix_rows lists of
   // list_length / matrix_rows each (addFloat32Matrix); 0 a flat list.
   int matrix_rows = 0;
+  // kFloat64List, kInt64List: the fixed sizes of the nested lists,
+  // outermost first (each row a row-major vector of their product); empty:
+  // one flat list of any length.
+  std::vector<int> dims;
 };
 
 class ParquetSchema {
@@ -68,6 +78,10 @@ class ParquetSchema {
   // A fixed [rows, cols] float32 array per row (both positive), appended as
   // one row-major std::vector<float> of rows * cols values.
   ParquetSchema& addFloat32Matrix(const std::string& name, int rows, int cols);
+  // A list of `element` values: kFloat64 and kInt64 nested as `dims` (empty:
+  // flat, any length), kString flat only. Throws std::invalid_argument for
+  // another element type, a size that is not positive, or strings nested.
+  ParquetSchema& addList(const std::string& name, ParquetType element, std::vector<int> dims = {});
 
   const std::vector<ParquetColumn>& columns() const { return columns_; }
   std::size_t size() const { return columns_.size(); }
@@ -82,7 +96,7 @@ class ParquetSchema {
 // is not taken for an int64 column). kFloat32List takes std::vector<float>,
 // kStringList std::vector<std::string>.
 using ParquetValue = std::variant<std::int64_t, std::int32_t, float, double, bool, std::string, std::vector<float>,
-                                  std::vector<std::string>>;
+                                  std::vector<std::string>, std::vector<double>, std::vector<std::int64_t>>;
 
 struct ParquetWriteOptions {
   // Rows per row group; 0 puts every row in one group.

@@ -201,7 +201,9 @@ class CompactReader {
     }
     throw std::runtime_error("thrift: varint too long");
   }
-  static std::int64_t zigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1); }
+  static std::int64_t zigzag(std::uint64_t v) {
+    return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1);
+  }
 
   std::string_view bytes_;
   std::size_t& pos_;

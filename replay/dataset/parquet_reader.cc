@@ -125,7 +125,8 @@ Leaf readField(const Source& src, const std::vector<ThriftValue>& elements, std:
   const ThriftValue* element = nullptr;
   for (;;) {
     const ThriftValue& group = take(false);
-    if (!isListGroup(group)) src.fail(name, "a group that is not a LIST (a struct or map): we read flat columns and LISTs");
+    if (!isListGroup(group))
+      src.fail(name, "a group that is not a LIST (a struct or map): we read flat columns and LISTs");
     if (depth == 0) leaf.empty_def = leaf.max_def;
     const ThriftValue& repeated = take(false);
     if (intOf(repeated, 3, 0) != parquet::kRepeated) src.fail(name, "a LIST without its repeated group");
@@ -346,7 +347,9 @@ ChunkData readChunk(const Source& src, const Leaf& leaf, const ThriftValue& chun
 std::size_t assemble(const Source& src, const Leaf& leaf, ChunkData& d, std::vector<ParquetValue>& out) {
   const auto& c = leaf.column;
   const std::size_t before = out.size();
-  auto null = [&](std::size_t i) { src.fail(c.name, "a null at level pair " + std::to_string(i) + ": we read no nulls"); };
+  auto null = [&](std::size_t i) {
+    src.fail(c.name, "a null at level pair " + std::to_string(i) + ": we read no nulls");
+  };
   if (!parquet::isList(c.type)) {
     for (std::size_t i = 0; i < d.def.size(); ++i)
       if (d.def[i] != leaf.max_def) null(i);

@@ -28,7 +28,8 @@ TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
   std::string out;
   const fs::path o = dir.path() / "render";
   ASSERT_EQ(test::run(egotwin("render " + test::assetsDir() +
-                              "/logs/synthetic_tomato_sorting.jsonl --duration 0.5 --every 10 --human --out " +
+                              "/logs/synthetic_tomato_sorting.jsonl --duration 0.5 --every 10 --human "
+                              "--video-codec h264 --out " +
                               o.string()),
                       out),
             0)
@@ -71,16 +72,17 @@ TEST(CliRender, WritesFramesDepthSegmentationVideosAndCameraFiles) {
     cv::Mat K;
     fsr["camera_matrix"] >> K;
     ASSERT_EQ(K.rows, 3) << cam;
-    // ffprobe: frame count, rate and size of each video.
+    // ffprobe: codec (--video-codec h264), frame count, rate and size of each video.
+    EXPECT_EQ(c["codec"], "h264") << cam;
     for (const std::string& video : {cam + ".mp4", "human_" + cam + ".mp4"}) {
       ASSERT_EQ(test::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=width,height,nb_read_frames,r_frame_rate -of csv=p=0 '" +
+                          "stream=codec_name,width,height,nb_read_frames,r_frame_rate -of csv=p=0 '" +
                               (o / video).string() + "'",
                           out),
                 0)
           << out;
       std::stringstream expected;
-      expected << w << "," << h << ",10/1," << frames.size();
+      expected << "h264," << w << "," << h << ",10/1," << frames.size();
       EXPECT_EQ(out.substr(0, out.find('\n')), expected.str()) << video;
     }
   }

@@ -6,8 +6,9 @@
 // with the same g, crf and pixel format. Never MPEG-4 part 2.
 //
 // Frame k has pts k in a 1/fps time base. The output is bit-exact: no
-// encoder version or creation time in the container, fixed encoder thread
-// counts, so the same frames give the same bytes on every run.
+// libavformat version or creation time in the container, libx264's thread
+// count fixed (SVT-AV1's output does not depend on its own), so the same
+// frames give the same bytes on every run.
 //
 // Each file is written under a temporary name beside it (twin/atomic_file.h,
 // the extension kept) and renamed when finished, so a killed run leaves no

@@ -1,5 +1,6 @@
 // egotwin-bench export: the dataset export end to end (replay under PD at
-// 100 Hz, rendering, H.264 encoding, Parquet and meta), on whatever EGL
+// 100 Hz, rendering, video encoding as LeRobot's (AV1 by libsvtav1 where
+// FFmpeg has it: replay/dataset/video_writer.h), Parquet and meta), on whatever EGL
 // gives (Mesa llvmpipe on a machine without a GPU).
 //
 // `lerobot`: r1pro_tesollo on the embedded models, a synthetic

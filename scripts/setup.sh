@@ -22,7 +22,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libmeshoptimizer-dev ffmpeg
   # the videos: FFmpeg's libraries (libsvtav1 and libx264 come with Debian's libavcodec)
-  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libavcodec-dev libavformat-dev libavutil-dev
   # the server (HTTP + WebSocket) and its test clients
   libcivetweb-dev curl python3-websockets
   # the replay and audit reference outputs the tests compare against are xz-compressed

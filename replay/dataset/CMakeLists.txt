@@ -15,7 +15,7 @@ target_link_libraries(egotwin_dataset PUBLIC egotwin_pipeline egotwin_render)
 pkg_check_modules(LIBHDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBHDF5)
 # FFmpeg's libraries encode the videos (video_writer.cc), private likewise.
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 target_link_libraries(egotwin_dataset PRIVATE PkgConfig::LIBAV)
 if(EGOTWIN_WITH_EGL)
   target_sources(egotwin_dataset PRIVATE dataset_export.cc episode_features.cc lerobot_writer.cc render_job.cc)

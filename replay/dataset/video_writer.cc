@@ -4,8 +4,6 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/imgutils.h>
-#include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 #include <cmath>
@@ -46,6 +44,39 @@ void quietLogs() {
   });
 }
 
+// BT.601 studio-swing luma of one RGB pixel, 16-bit fixed point:
+// 16 + 219/255 (0.299 R + 0.587 G + 0.114 B), rounded; 16..235.
+inline std::uint8_t luma(const std::uint8_t* p) {
+  return static_cast<std::uint8_t>((16829 * p[0] + 33039 * p[1] + 6416 * p[2] + (16 << 16) + 32768) >> 16);
+}
+
+// RGB24 (even width and height) into yuv420p: BT.601, limited range (what
+// swscale's default and LeRobot's PyAV conversion give), each chroma sample
+// from the mean of its 2x2 pixels (centred). Our own integer loop: faster
+// than swscale here and the same bytes on every CPU.
+void rgbToYuv420p(const std::uint8_t* rgb, int width, int height, AVFrame& f) {
+  const std::size_t row = std::size_t(width) * 3;
+  for (int y = 0; y < height; y += 2) {
+    const std::uint8_t* a = rgb + std::size_t(y) * row;
+    const std::uint8_t* b = a + row;
+    std::uint8_t* y0 = f.data[0] + std::size_t(y) * f.linesize[0];
+    std::uint8_t* y1 = y0 + f.linesize[0];
+    std::uint8_t* u = f.data[1] + std::size_t(y / 2) * f.linesize[1];
+    std::uint8_t* v = f.data[2] + std::size_t(y / 2) * f.linesize[2];
+    for (int x = 0; x < width; ++x) {
+      y0[x] = luma(a + 3 * x);
+      y1[x] = luma(b + 3 * x);
+    }
+    for (int x = 0; x < width / 2; ++x) {
+      const std::uint8_t *p = a + 6 * x, *q = b + 6 * x;
+      const int r = p[0] + p[3] + q[0] + q[3], g = p[1] + p[4] + q[1] + q[4], bl = p[2] + p[5] + q[2] + q[5];
+      // 128 + 224/255 (B - Y') / 1.772 and (R - Y') / 1.402 of the 4-pixel sums (>> 2 more).
+      u[x] = static_cast<std::uint8_t>((-9714 * r - 19070 * g + 28784 * bl + (128 << 18) + (1 << 17)) >> 18);
+      v[x] = static_cast<std::uint8_t>((28784 * r - 24103 * g - 4681 * bl + (128 << 18) + (1 << 17)) >> 18);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<VideoCodec> videoCodecCandidates(VideoCodecChoice choice) {
@@ -84,7 +115,6 @@ struct Mp4Writer::Impl {
   AVFormatContext* format = nullptr;
   AVCodecContext* encoder = nullptr;
   AVStream* stream = nullptr;
-  SwsContext* rgb_to_yuv = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
 
@@ -106,8 +136,6 @@ struct Mp4Writer::Impl {
       while (avcodec_receive_packet(encoder, packet) >= 0) av_packet_unref(packet);
     av_packet_free(&packet);
     av_frame_free(&frame);
-    sws_freeContext(rgb_to_yuv);
-    rgb_to_yuv = nullptr;
     avcodec_free_context(&encoder);
     if (format) {
       if (format->pb) avio_closep(&format->pb);
@@ -127,7 +155,7 @@ struct Mp4Writer::Impl {
     encoder->time_base = av_inv_q(rate);  // pts = frame index
     encoder->framerate = rate;
     encoder->gop_size = 2;  // LeRobot's g: every 2nd frame a keyframe, for random access
-    // swscale's conversion below: BT.601, limited range; said so in the stream.
+    // rgbToYuv420p's colours: BT.601, limited range; said so in the stream.
     encoder->colorspace = AVCOL_SPC_SMPTE170M;
     encoder->color_range = AVCOL_RANGE_MPEG;
     encoder->flags |= AV_CODEC_FLAG_BITEXACT;
@@ -183,12 +211,6 @@ struct Mp4Writer::Impl {
     frame->color_range = encoder->color_range;
     r = av_frame_get_buffer(frame, 0);
     if (r < 0) fail("cannot allocate a frame", r);
-    // Same size, so only the colour conversion and the chroma's 2x2
-    // averaging; SWS_BITEXACT and SWS_ACCURATE_RND give the same bytes on
-    // every CPU (no SIMD-dependent rounding).
-    rgb_to_yuv = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
-                                SWS_BILINEAR | SWS_BITEXACT | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
-    if (!rgb_to_yuv) fail("cannot convert RGB to yuv420p");
   }
 
   // Sends `f` (null: the end) and writes every packet the encoder gives back.
@@ -216,9 +238,7 @@ struct Mp4Writer::Impl {
     // The encoder may still hold the last frame's buffer.
     int r = av_frame_make_writable(frame);
     if (r < 0) fail("cannot allocate a frame", r);
-    const std::uint8_t* src[1] = {image.data.data()};
-    const int stride[1] = {image.width * 3};
-    sws_scale(rgb_to_yuv, src, stride, 0, image.height, frame->data, frame->linesize);
+    rgbToYuv420p(image.data.data(), image.width, image.height, *frame);
     frame->pts = static_cast<std::int64_t>(index);
     encode(frame);
   }

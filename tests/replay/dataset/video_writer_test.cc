@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -172,6 +173,34 @@ TEST_P(Mp4Codec, DecodedFramesMatchTheInput) {
       EXPECT_LT(own, meanError(decoded[k], clipFrame(kWidth, kHeight, other))) << "frame " << k << " vs " << other;
     }
   }
+}
+
+// Flat frames of saturated and grey colours come back within 3 levels per
+// channel (8-bit limited-range yuv420p rounds each way by about 1; a flat
+// picture costs the codec nothing): the colour matrix is the BT.601 one the
+// stream is tagged with and FFmpeg decodes by (BT.709 would miss red by 20+).
+TEST_P(Mp4Codec, FlatColoursComeBack) {
+  CODEC_OR_SKIP(GetParam(), codec);
+  const std::vector<std::array<int, 3>> colours = {{255, 0, 0},   {0, 255, 0},     {0, 0, 255},    {255, 255, 255},
+                                                   {0, 0, 0},     {128, 128, 128}, {200, 120, 40}, {30, 90, 220}};
+  test::TempDir dir;
+  const fs::path path = dir.path() / "flat.mp4";
+  {
+    Mp4Writer writer(path.string(), 30, codec);
+    for (const auto& c : colours) {
+      render::Image im = clipFrame(64, 64, 0);
+      for (std::size_t i = 0; i < im.data.size(); ++i) im.data[i] = static_cast<std::uint8_t>(c[i % 3]);
+      writer.add(im);
+    }
+    writer.finish();
+  }
+  const auto decoded = decodeRgb(path, 64, 64);
+  ASSERT_EQ(decoded.size(), colours.size());
+  for (std::size_t k = 0; k < colours.size(); ++k)
+    for (std::size_t i = 0; i < decoded[k].size(); i += 3 * 97)  // a spread of pixels
+      for (int ch = 0; ch < 3; ++ch)
+        ASSERT_LE(std::abs(int(std::uint8_t(decoded[k][i + ch])) - colours[k][ch]), 3)
+            << "colour " << k << " channel " << ch << " pixel " << i / 3;
 }
 
 // The same frames, the same bytes; no libavformat version ("encoder" tag)

@@ -186,6 +186,15 @@ struct Mp4Writer::Impl {
       fail("libsvtav1 needs frames of at least 64x64 px, not " + std::to_string(width) + "x" +
            std::to_string(height) + "; choose h264 for smaller ones");
     quietLogs();
+    try {
+      start(width, height);
+    } catch (...) {
+      release();  // not open: finish() writes nothing, a later frame tries again
+      throw;
+    }
+  }
+
+  void start(int width, int height) {
     int r = avformat_alloc_output_context2(&format, nullptr, "mp4", file.temporaryPath().c_str());
     if (r < 0 || !format) fail("cannot set up an MP4 muxer", r);
     format->flags |= AVFMT_FLAG_BITEXACT;  // no "encoder" tag naming libavformat's version

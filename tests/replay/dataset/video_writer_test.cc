@@ -307,12 +307,11 @@ TEST(Mp4Writer, AMissingEncoderIsAClearError) {
             std::string::npos);
   test::TempDir dir;
   const fs::path path = dir.path() / "clip.mp4";
-  const std::string e = errorOf([&] {
-    Mp4Writer writer(path.string(), 30, VideoCodec{"av1", "libsvtav1_missing"});
-    writer.add(clipFrame(32, 32, 0));
-  });
+  Mp4Writer writer(path.string(), 30, VideoCodec{"av1", "libsvtav1_missing"});
+  const std::string e = errorOf([&] { writer.add(clipFrame(64, 64, 0)); });
   EXPECT_NE(e.find(path.string()), std::string::npos) << e;
   EXPECT_NE(e.find("no encoder libsvtav1_missing"), std::string::npos) << e;
+  EXPECT_EQ(writer.finish(), "") << "never opened: nothing to finish";
   EXPECT_TRUE(filesIn(dir.path()).empty());
 }
 

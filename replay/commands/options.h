@@ -50,7 +50,7 @@ struct Choices<Overlay> {
 };
 template <>
 struct Choices<DatasetFormat> {
-  static constexpr std::array<std::pair<std::string_view, DatasetFormat>, 2> table{
+  static constexpr std::array<std::pair<std::string_view, DatasetFormat>, 3> table{
       {{"lerobot", DatasetFormat::kLeRobot}, {"lerobot-v2.1", DatasetFormat::kLeRobotV21}, {"aloha", DatasetFormat::kAloha}}};
 };
 template <>

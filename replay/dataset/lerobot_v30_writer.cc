@@ -154,9 +154,8 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
 std::unique_ptr<LeRobotEpisode> LeRobotV30Writer::beginEpisode(std::size_t index, std::size_t length,
                                                                std::size_t first_index, std::size_t task) {
   if (finished_) throw std::logic_error(root_.string() + ": the dataset is finished; merge exports instead");
-  if (index != staged_.size())
-    throw std::logic_error("LeRobot v3.0: episode " + std::to_string(index) + " staged after " +
-                           std::to_string(staged_.size()));
+  if (index < staged_.size())
+    throw std::logic_error("LeRobot v3.0: episode " + std::to_string(index) + " is staged already");
   std::error_code ec;
   fs::remove_all(stagingDir(index), ec);
   return std::make_unique<LeRobotEpisode>(stagedFiles(index), index, length, first_index, task, schema_, cameras_,
@@ -165,6 +164,10 @@ std::unique_ptr<LeRobotEpisode> LeRobotV30Writer::beginEpisode(std::size_t index
 
 void LeRobotV30Writer::endEpisode(LeRobotEpisode& episode, const json& record, std::size_t first_index,
                                   std::size_t length) {
+  const std::size_t index = record.at("episode_index").get<std::size_t>();
+  if (index != staged_.size())
+    throw std::logic_error("LeRobot v3.0: episode " + std::to_string(index) + " ended before episode " +
+                           std::to_string(staged_.size()));
   StagedEpisode s;
   s.record = record;
   s.stats = episode.finish(LeRobotStatsVersion::kV30);

@@ -99,11 +99,13 @@ class LeRobotV30Writer {
   // Whether meta/ describes a finished dataset (load() said so).
   bool finished() const { return finished_; }
 
-  // The files of episode `index` under the staging, open for frames.
+  // The files of episode `index` under the staging, open for frames
+  // (several may be open at once: a log's robot and human episodes).
   std::unique_ptr<LeRobotEpisode> beginEpisode(std::size_t index, std::size_t length, std::size_t first_index,
                                                std::size_t task);
   // Closes the episode's files and writes its episode.json: it is whole.
-  // Its statistics are LeRobot 0.6.1's (feature_stats.h).
+  // Its statistics are LeRobot 0.6.1's (feature_stats.h). Episodes end in
+  // index order (`record`'s episode_index).
   void endEpisode(LeRobotEpisode& episode, const nlohmann::json& record, std::size_t first_index,
                   std::size_t length);
 

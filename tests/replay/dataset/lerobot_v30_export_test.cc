@@ -103,7 +103,9 @@ TEST(LeRobotV30Export, EpisodesShareFilesAndReadBack) {
     ASSERT_EQ(p.pts.size(), 2 * T);
     for (std::size_t k = 0; k < 2 * T; ++k) EXPECT_NEAR(p.pts[k], k / 10.0, 1e-4) << video << " frame " << k;
     EXPECT_GT(maxByteOfFrame(video, 5), 50) << video;
-    if (cam == "right_wrist") EXPECT_LE(maxByteOfFrame(video, int(T) + 5), 2) << "human wrist frames are black";
+    if (cam == "right_wrist") {
+      EXPECT_LE(maxByteOfFrame(video, int(T) + 5), 2) << "human wrist frames are black";
+    }
   }
 
   // The episodes table points each episode at its rows and its span of each video.

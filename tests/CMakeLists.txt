@@ -106,3 +106,30 @@ endif()
 # no source file over 700 lines, no function over 120.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME HouseLayout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layout.py ${PROJECT_SOURCE_DIR})
+
+# The real LeRobot reads our exports (tests/python/, docs/datasets.md): the
+# first 2 s of every bundled log exported once (the fixture), then read by
+# lerobot 0.3.3 (v2.1) and lerobot 0.6.1 (v3.0) against the ALOHA export.
+# Their venvs come from scripts/python-envs.sh BUILD_DIR; each test skips,
+# saying why, where its venv is absent.
+set(EGOTWIN_LEROBOT_PYTHON "${PROJECT_BINARY_DIR}/venvs/lerobot/bin/python" CACHE FILEPATH
+  "Python of a venv with lerobot 0.6.1 (LeRobot v3.0), h5py and pyarrow")
+set(EGOTWIN_LEROBOT_V21_PYTHON "${PROJECT_BINARY_DIR}/venvs/lerobot-v21/bin/python" CACHE FILEPATH
+  "Python of a venv with lerobot 0.3.x (LeRobot v2.1), h5py and pyarrow")
+if(EGOTWIN_WITH_EGL)
+  set(lerobot_checks "${CMAKE_CURRENT_SOURCE_DIR}/python")
+  set(lerobot_exports "${CMAKE_CURRENT_BINARY_DIR}/lerobot-exports")
+  add_test(NAME LeRobotExports COMMAND ${Python3_EXECUTABLE} ${lerobot_checks}/export_logs.py
+    $<TARGET_FILE:egotwin> ${lerobot_exports} ${EGOTWIN_SOURCE_ASSETS}/logs
+    ${EGOTWIN_LEROBOT_PYTHON} ${EGOTWIN_LEROBOT_V21_PYTHON})
+  add_test(NAME LeRobotV21ReadsExport COMMAND ${Python3_EXECUTABLE} ${lerobot_checks}/run_checker.py
+    ${EGOTWIN_LEROBOT_V21_PYTHON} ${lerobot_checks}/check_lerobot_v21.py ${lerobot_exports})
+  add_test(NAME LeRobotV30ReadsExport COMMAND ${Python3_EXECUTABLE} ${lerobot_checks}/run_checker.py
+    ${EGOTWIN_LEROBOT_PYTHON} ${lerobot_checks}/check_lerobot_v30.py ${lerobot_exports})
+  set_tests_properties(LeRobotExports PROPERTIES FIXTURES_SETUP lerobot_exports SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(LeRobotV21ReadsExport LeRobotV30ReadsExport PROPERTIES
+    FIXTURES_REQUIRED lerobot_exports SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # egotwin-bench export's random_frame_decode_ms: LeRobot's decoder, in the same venv.
+  set_source_files_properties(bench/export_bench.cc PROPERTIES COMPILE_DEFINITIONS
+    "EGOTWIN_LEROBOT_PYTHON=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
+endif()

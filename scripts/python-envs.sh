@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# The Python environments in which the real LeRobot reads our exports
+# (tests/python/, docs/datasets.md "Checked by LeRobot itself"):
+#
+#   BUILD_DIR/venvs/lerobot      Python 3.12, lerobot 0.6.1 (LeRobot v3.0)
+#   BUILD_DIR/venvs/lerobot-v21  Python 3.11, lerobot 0.3.3 (LeRobot v2.1, what openpi reads)
+#
+# Usage: scripts/python-envs.sh BUILD_DIR
+# Idempotent: each venv holds a marker with the list it was built from and is
+# left alone while that list is unchanged. A Python version that is missing is
+# reported and its venv skipped (its tests then skip, saying why); a failed
+# install removes the half-built venv and fails the script. Never touches the
+# system Python. pip's cache lies in BUILD_DIR/pip-cache.
+set -euo pipefail
+
+if [[ $# -ne 1 ]]; then
+  echo "usage: $0 BUILD_DIR" >&2
+  exit 2
+fi
+build_dir="$(mkdir -p "$1" && cd "$1" && pwd)"
+venvs="$build_dir/venvs"
+export PIP_CACHE_DIR="$build_dir/pip-cache"
+export PIP_DISABLE_PIP_VERSION_CHECK=1
+mkdir -p "$venvs"
+
+# Both lerobot releases pin a torch older than the one this machine carries
+# (0.6.1: torch<2.12, torchvision<0.27; 0.3.3: torch<2.8, torchvision<0.23).
+# The pinned 0.3.3 install pulls torch 2.7.1 with its CUDA 12 libraries, none
+# of them on disk here (docs/datasets.md has the measurements), so both take
+# the torch 2.14.1 / torchvision 0.29.1 pair first and lerobot with --no-deps,
+# then lerobot's other dependencies by hand, within its own pins.
+torch_pair=(torch==2.14.1 torchvision==0.29.1)
+
+# lerobot 0.6.1: [project] dependencies and the [dataset] extra of its
+# pyproject.toml (tag v0.6.1), torch and torchvision aside. torchcodec is left
+# out: its pin (<0.12) pairs with torch 2.11 at the newest, so LeRobot takes
+# its own fallback decoder, PyAV (lerobot/utils/import_utils.py,
+# get_safe_default_video_backend).
+lerobot_v30=(
+  "numpy>=2.0.0,<2.3.0" "opencv-python-headless>=4.9.0,<4.14.0" "Pillow>=10.0.0,<13.0.0"
+  "einops>=0.8.0,<0.9.0" "draccus>=0.11.6,<0.12.0" "huggingface-hub>=1.6.0,<2.0.0"
+  "requests>=2.32.0,<3.0.0" "gymnasium>=1.1.1,<2.0.0" "safetensors>=0.4.3,<1.0.0"
+  "packaging>=24.2,<26.0" "termcolor>=2.4.0,<4.0.0" "tqdm>=4.66.0,<5.0.0"
+  "cmake>=3.29.0.1,<4.2.0" "setuptools>=71.0.0,<82.0.0"
+  # [dataset]
+  "datasets>=4.8.0,<5.0.0" "pandas>=2.0.0,<3.0.0" "pyarrow>=21.0.0,<30.0.0"
+  "av>=15.0.0,<16.0.0" "jsonlines>=4.0.0,<5.0.0"
+  # the checkers' own: the ALOHA reference
+  h5py
+)
+
+# lerobot 0.3.3: the dependencies of its pyproject.toml (tag v0.3.3) that its
+# dataset code imports (lerobot/datasets/*.py, lerobot/utils, lerobot/configs),
+# torch, torchvision and torchcodec aside (as above, torchcodec<0.6 needs
+# torch<2.8). Left out: what only its robots, policies and viewers use (wandb,
+# rerun-sdk, diffusers, pynput, pyserial, flask). huggingface-hub below 1.0:
+# the hub that datasets<=3.6 and this release were written against.
+lerobot_v21=(
+  "datasets>=2.19.0,<=3.6.0" "huggingface-hub>=0.34.2,<1.0" "einops>=0.8.0"
+  "opencv-python-headless>=4.9.0" "av>=14.2.0" "jsonlines>=4.0.0" "packaging>=24.2"
+  "draccus==0.10.0" "gymnasium>=0.29.1,<1.0.0" "deepdiff>=7.0.1,<9.0.0"
+  "imageio[ffmpeg]>=2.34.0,<3.0.0" "termcolor>=2.4.0,<4.0.0" "numpy<2.3"
+  h5py
+)
+
+# python_for VERSION: the interpreter for a Python minor version, or nothing.
+python_for() {
+  local v="$1" p
+  for p in /root/.pyenv/versions/"$v".*/bin/python"$v" "$(command -v "python$v" || true)"; do
+    # pyenv's shims answer for versions they lack; ask the interpreter itself.
+    if [[ -x "$p" ]] && "$p" -c "import sys; sys.exit(sys.version_info[:2] != tuple(map(int, '$v'.split('.'))))" 2>/dev/null; then
+      echo "$p"
+      return
+    fi
+  done
+}
+
+# make_env NAME PYTHON_VERSION LEROBOT_VERSION PACKAGES...
+make_env() {
+  local name="$1" pyver="$2" lerobot="$3"
+  shift 3
+  local dir="$venvs/$name"
+  local spec="python $pyver; ${torch_pair[*]}; lerobot==$lerobot --no-deps; $*"
+  if [[ -f "$dir/.egotwin-env" && "$(cat "$dir/.egotwin-env")" == "$spec" ]]; then
+    echo "python-envs: $name is up to date ($dir)"
+    return 0
+  fi
+  local python
+  python="$(python_for "$pyver")"
+  if [[ -z "$python" ]]; then
+    echo "python-envs: no Python $pyver (pyenv or python$pyver on PATH): $name skipped, its tests skip"
+    return 0
+  fi
+  local start=$SECONDS
+  echo "python-envs: building $name with $python (lerobot $lerobot)"
+  rm -rf "$dir"
+  if ! { "$python" -m venv "$dir" &&
+         "$dir/bin/pip" install -q "${torch_pair[@]}" &&
+         "$dir/bin/pip" install -q --no-deps "lerobot==$lerobot" &&
+         "$dir/bin/pip" install -q "$@" &&
+         "$dir/bin/python" -c "import lerobot, torch, av, h5py, pyarrow, datasets"; }; then
+    echo "python-envs: building $name failed; removed $dir" >&2
+    rm -rf "$dir"
+    return 1
+  fi
+  echo "$spec" > "$dir/.egotwin-env"
+  echo "python-envs: $name built in $((SECONDS - start)) s, $(du -sh "$dir" | cut -f1) on disk"
+}
+
+start=$SECONDS
+status=0
+make_env lerobot 3.12 0.6.1 "${lerobot_v30[@]}" || status=1
+make_env lerobot-v21 3.11 0.3.3 "${lerobot_v21[@]}" || status=1
+echo "python-envs: done in $((SECONDS - start)) s"
+exit $status

@@ -23,19 +23,13 @@ export PIP_CACHE_DIR="$build_dir/pip-cache"
 export PIP_DISABLE_PIP_VERSION_CHECK=1
 mkdir -p "$venvs"
 
-# Both lerobot releases pin a torch older than the one this machine carries
-# (0.6.1: torch<2.12, torchvision<0.27; 0.3.3: torch<2.8, torchvision<0.23).
-# The pinned 0.3.3 install pulls torch 2.7.1 with its CUDA 12 libraries, none
-# of them on disk here (docs/datasets.md has the measurements), so both take
-# the torch 2.14.1 / torchvision 0.29.1 pair first and lerobot with --no-deps,
-# then lerobot's other dependencies by hand, within its own pins.
+# lerobot 0.6.1 pins torch<2.12, torchvision<0.27: it takes the torch
+# 2.14.1 / torchvision 0.29.1 pair first and lerobot with --no-deps, then its
+# [project] dependencies and [dataset] extra of pyproject.toml (tag v0.6.1)
+# by hand, within its own pins. torchcodec is left out: its pin (<0.12) pairs
+# with torch 2.11 at the newest, so LeRobot takes its own fallback decoder,
+# PyAV (lerobot/utils/import_utils.py, get_safe_default_video_backend).
 torch_pair=(torch==2.14.1 torchvision==0.29.1)
-
-# lerobot 0.6.1: [project] dependencies and the [dataset] extra of its
-# pyproject.toml (tag v0.6.1), torch and torchvision aside. torchcodec is left
-# out: its pin (<0.12) pairs with torch 2.11 at the newest, so LeRobot takes
-# its own fallback decoder, PyAV (lerobot/utils/import_utils.py,
-# get_safe_default_video_backend).
 lerobot_v30=(
   "numpy>=2.0.0,<2.3.0" "opencv-python-headless>=4.9.0,<4.14.0" "Pillow>=10.0.0,<13.0.0"
   "einops>=0.8.0,<0.9.0" "draccus>=0.11.6,<0.12.0" "huggingface-hub>=1.6.0,<2.0.0"
@@ -49,19 +43,12 @@ lerobot_v30=(
   h5py
 )
 
-# lerobot 0.3.3: the dependencies of its pyproject.toml (tag v0.3.3) that its
-# dataset code imports (lerobot/datasets/*.py, lerobot/utils, lerobot/configs),
-# torch, torchvision and torchcodec aside (as above, torchcodec<0.6 needs
-# torch<2.8). Left out: what only its robots, policies and viewers use (wandb,
-# rerun-sdk, diffusers, pynput, pyserial, flask). huggingface-hub below 1.0:
-# the hub that datasets<=3.6 and this release were written against.
-lerobot_v21=(
-  "datasets>=2.19.0,<=3.6.0" "huggingface-hub>=0.34.2,<1.0" "einops>=0.8.0"
-  "opencv-python-headless>=4.9.0" "av>=14.2.0" "jsonlines>=4.0.0" "packaging>=24.2"
-  "draccus==0.10.0" "gymnasium>=0.29.1,<1.0.0" "deepdiff>=7.0.1,<9.0.0"
-  "imageio[ffmpeg]>=2.34.0,<3.0.0" "termcolor>=2.4.0,<4.0.0" "numpy<2.3"
-  h5py
-)
+# lerobot 0.3.3 goes in as pinned (torch<2.8: torch 2.7.1, torchvision
+# 0.22.1, torchcodec 0.5 and their CUDA 12 libraries, from PyPI). Not over
+# torch 2.14.1: its PyAV path decodes with torchvision.io.VideoReader
+# (lerobot/datasets/video_utils.py, tag v0.3.3), which torchvision 0.29 no
+# longer has, and torchcodec<0.6 needs torch<2.8.
+lerobot_v21=("lerobot==0.3.3" h5py)
 
 # python_for VERSION: the interpreter for a Python minor version, or nothing.
 python_for() {
@@ -75,12 +62,29 @@ python_for() {
   done
 }
 
-# make_env NAME PYTHON_VERSION LEROBOT_VERSION PACKAGES...
+# install_over_torch DIR LEROBOT_VERSION PACKAGES...: the torch pair, lerobot
+# without its dependencies, then PACKAGES.
+install_over_torch() {
+  local dir="$1" lerobot="$2"
+  shift 2
+  "$dir/bin/pip" install -q "${torch_pair[@]}" &&
+    "$dir/bin/pip" install -q --no-deps "lerobot==$lerobot" &&
+    "$dir/bin/pip" install -q "$@"
+}
+
+# install_pinned DIR PACKAGES...: as pip resolves them.
+install_pinned() {
+  local dir="$1"
+  shift
+  "$dir/bin/pip" install -q "$@"
+}
+
+# make_env NAME PYTHON_VERSION INSTALL ARGS...
 make_env() {
-  local name="$1" pyver="$2" lerobot="$3"
+  local name="$1" pyver="$2" install="$3"
   shift 3
   local dir="$venvs/$name"
-  local spec="python $pyver; ${torch_pair[*]}; lerobot==$lerobot --no-deps; $*"
+  local spec="python $pyver; $install $*; ${torch_pair[*]}"
   if [[ -f "$dir/.egotwin-env" && "$(cat "$dir/.egotwin-env")" == "$spec" ]]; then
     echo "python-envs: $name is up to date ($dir)"
     return 0
@@ -92,12 +96,10 @@ make_env() {
     return 0
   fi
   local start=$SECONDS
-  echo "python-envs: building $name with $python (lerobot $lerobot)"
+  echo "python-envs: building $name with $python ($install $*)"
   rm -rf "$dir"
   if ! { "$python" -m venv "$dir" &&
-         "$dir/bin/pip" install -q "${torch_pair[@]}" &&
-         "$dir/bin/pip" install -q --no-deps "lerobot==$lerobot" &&
-         "$dir/bin/pip" install -q "$@" &&
+         "$install" "$dir" "$@" &&
          "$dir/bin/python" -c "import lerobot, torch, av, h5py, pyarrow, datasets"; }; then
     echo "python-envs: building $name failed; removed $dir" >&2
     rm -rf "$dir"
@@ -109,7 +111,7 @@ make_env() {
 
 start=$SECONDS
 status=0
-make_env lerobot 3.12 0.6.1 "${lerobot_v30[@]}" || status=1
-make_env lerobot-v21 3.11 0.3.3 "${lerobot_v21[@]}" || status=1
+make_env lerobot 3.12 install_over_torch 0.6.1 "${lerobot_v30[@]}" || status=1
+make_env lerobot-v21 3.11 install_pinned "${lerobot_v21[@]}" || status=1
 echo "python-envs: done in $((SECONDS - start)) s"
 exit $status

@@ -8,9 +8,14 @@
 // frames per wall second) and mb_per_minute (bytes on disk per minute of
 // episode). `lerobot_both`: the same with the paired human episode (two
 // episodes per log; frames_per_s counts both). `aloha`: the HDF5 layout,
-// whose images are raw uint8, for its mb_per_minute.
+// whose images are raw uint8, for its mb_per_minute. `random_frame_decode_ms`:
+// LeRobot's own decoder fetching one frame at a random time of a 60 s
+// episode's ego video (tests/bench/lerobot_decode.py in the lerobot venv of
+// scripts/python-envs.sh; "not measured: <why>" without it).
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "render/egl_context.h"
 #include "replay/log/assets.h"
@@ -28,6 +33,14 @@ using nlohmann::json;
 namespace rp = egotwin::replay;
 
 constexpr double kSeconds = 4;
+constexpr double kDecodeSeconds = 60;  // the episode LeRobot decodes from
+constexpr int kDecodeSamples = 100;
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 
 json measure(const render::EglContext& context, rp::DatasetFormat format, rp::EmbodimentChoice embodiment,
              double seconds) {
@@ -66,6 +79,49 @@ json measure(const render::EglContext& context, rp::DatasetFormat format, rp::Em
           {"codec", summary["codec"]}};
 }
 
+// A 60 s tomato-sorting episode (as `egotwin synth-log --duration 60` writes
+// it), ego camera only, exported as the default format; then LeRobot's
+// decoder on it. A string saying why where that cannot run.
+json randomFrameDecode(const render::EglContext& context) {
+  const char* env = std::getenv("EGOTWIN_LEROBOT_PYTHON");
+  const std::string python = env && *env ? env : EGOTWIN_LEROBOT_PYTHON;
+  if (!std::filesystem::exists(python))
+    return "not measured: no lerobot venv at " + python + " (scripts/python-envs.sh BUILD_DIR builds it)";
+  const auto model = test::preset("r1pro_tesollo");
+  const std::string assets = rp::findAssetsDir();
+  const auto config = retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", assets + "/maps"));
+  const std::array<std::shared_ptr<const retarget::HandMap>, 2> maps = {
+      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
+      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
+  rp::SynthOptions synth;
+  synth.scenario = rp::SynthScenario::kTomatoSorting;
+  synth.duration_s = kDecodeSeconds;
+  const rp::Timeline timeline(rp::synthesizeLog(synth), 100);
+  const auto scene = twin::loadTaskScene(assets + "/scenes/tomato_sorting.yaml");
+  rp::Replay replay(model, maps, retarget::loadWristCalibration(assets + "/calibration/quest_r1pro.yaml"));
+  test::TempDir dir;
+  const std::string root = (dir.path() / "ds").string();
+  {
+    rp::DatasetExportOptions options;
+    options.frame.cameras = {"ego"};
+    rp::DatasetExport dataset(root, model, context, options);
+    dataset.addLog(0, {"tomato_sorting", &replay, &timeline, &scene});
+  }
+  std::string out;
+  const std::string script = std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/lerobot_decode.py";
+  const int rc = test::run(quote(python) + " " + quote(script) + " " + quote(root) +
+                               " observation.images.ego " + std::to_string(kDecodeSamples),
+                           out);
+  // The JSON is the last line; LeRobot logs its backend choice before it.
+  std::string last, line;
+  for (std::istringstream lines(out); std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') last = line;
+  if (rc != 0 || last.empty()) return "not measured: lerobot_decode.py failed (" + std::to_string(rc) + "): " + out;
+  json result = json::parse(last);
+  result["episode_seconds"] = kDecodeSeconds;
+  return result;
+}
+
 }  // namespace
 
 json benchExport() {
@@ -84,6 +140,9 @@ json benchExport() {
   out["aloha"] = measure(context, rp::DatasetFormat::kAloha, rp::EmbodimentChoice::kRobot, 1.0);
   out["frames_per_s"] = out["lerobot"]["frames_per_s"];
   out["mb_per_minute"] = out["lerobot"]["mb_per_minute"];
+  const json decode = randomFrameDecode(context);
+  out["random_frame_decode"] = decode;
+  out["random_frame_decode_ms"] = decode.is_object() ? decode["random_frame_decode_ms"] : decode;
   return out;
 }
 

@@ -7,6 +7,7 @@ extern "C" {
 }
 
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -127,17 +128,30 @@ struct Mp4Writer::Impl {
   }
   ~Impl() { release(); }
 
+  // Ends the encoder's stream, its packets dropped. SVT-AV1 never answers
+  // the end of a stream it was given no frame of (and complains when closed
+  // without one): a never-fed encoder gets one frame first, dropped too.
+  void drainAndDrop() {
+    if (sent == 0 && frame && av_frame_make_writable(frame) >= 0) {
+      for (int plane = 0; plane < 3; ++plane)
+        std::memset(frame->data[plane], plane == 0 ? 16 : 128,
+                    std::size_t(frame->linesize[plane]) * (plane == 0 ? frame->height : (frame->height + 1) / 2));
+      frame->pts = 0;
+      if (avcodec_send_frame(encoder, frame) >= 0) ++sent;
+    }
+    if (sent > 0 && avcodec_send_frame(encoder, nullptr) >= 0)
+      while (avcodec_receive_packet(encoder, packet) >= 0) av_packet_unref(packet);
+    ended = true;
+  }
+
   void fail(const std::string& what, int code = 0) const {
     throw std::runtime_error(file.path() + ": " + what + (code < 0 ? ": " + avError(code) : std::string()));
   }
 
   void release() {
     // An unfinished video: the encoder drained and its packets dropped, as
-    // SVT-AV1 expects an end of stream before it is closed. Not after the
-    // end, nor before any frame: SVT-AV1 waits forever for the packets of
-    // an empty stream.
-    if (encoder && packet && sent > 0 && !ended && avcodec_send_frame(encoder, nullptr) >= 0)
-      while (avcodec_receive_packet(encoder, packet) >= 0) av_packet_unref(packet);
+    // SVT-AV1 expects an end of stream before it is closed.
+    if (encoder && packet && !ended) drainAndDrop();
     av_packet_free(&packet);
     av_frame_free(&frame);
     avcodec_free_context(&encoder);
@@ -261,7 +275,10 @@ struct Mp4Writer::Impl {
   }
 
   void finish() {
-    if (sent > 0) encode(nullptr);  // SVT-AV1 never answers the end of an empty stream
+    if (sent > 0)
+      encode(nullptr);
+    else
+      drainAndDrop();  // a video of no frames
     avcodec_free_context(&encoder);  // drained: nothing for release() to flush
     const int r = av_write_trailer(format);
     if (r < 0) fail("cannot finish the MP4", r);

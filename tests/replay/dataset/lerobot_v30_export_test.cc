@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,6 +25,14 @@ namespace egotwin::replay {
 namespace {
 
 using namespace dataset_test;
+
+// A double as the hyparquet reader prints it: its 64 bits in hex.
+double fromHex64(const json& h) {
+  const std::uint64_t b = std::stoull(h.get<std::string>(), nullptr, 16);
+  double v;
+  std::memcpy(&v, &b, 8);
+  return v;
+}
 
 // Rows [from, to) of a file hyparquet read, as a file of their own.
 json sliceRows(const json& read, std::size_t from, std::size_t to) {
@@ -121,9 +130,9 @@ TEST(LeRobotV30Export, EpisodesShareFilesAndReadBack) {
   const json& from = column(episodes, "videos/observation.images.ego/from_timestamp");
   const json& to = column(episodes, "videos/observation.images.ego/to_timestamp");
   ASSERT_EQ(from.size(), 2u);
-  EXPECT_DOUBLE_EQ(std::stod(from[0].get<std::string>()), 0.0);
-  EXPECT_NEAR(std::stod(from[1].get<std::string>()), T / 10.0, 1e-9);
-  EXPECT_NEAR(std::stod(to[1].get<std::string>()), 2 * T / 10.0, 1e-9);
+  EXPECT_DOUBLE_EQ(fromHex64(from[0]), 0.0);
+  EXPECT_NEAR(fromHex64(from[1]), T / 10.0, 1e-9);
+  EXPECT_NEAR(fromHex64(to[1]), 2 * T / 10.0, 1e-9);
   EXPECT_FALSE(column(episodes, "stats/action/mean").empty());
 
   const json tasks = readParquet((out / "meta/tasks.parquet").string(), skip);
@@ -158,9 +167,14 @@ TEST(LeRobotV30Export, KilledExportResumesToTheSameBytes) {
   const std::string kill_script =
       "(" + command(resumed) + " >/dev/null 2>&1 & pid=$!; while kill -0 $pid 2>/dev/null; do "
       "ls " + test::shellQuote(staged) + "/episode_00000[12]/episode.json >/dev/null 2>&1 && { kill -9 $pid; break; }; "
-      "sleep 0.02; done; wait $pid; ls " + test::shellQuote(staged) + "/*/episode.json | wc -l)";
+      "sleep 0.02; done; { wait $pid; } 2>/dev/null; ls " + test::shellQuote(staged) +
+      "/*/episode.json 2>/dev/null | wc -l) 2>&1";
   test::run(kill_script, out);
-  const int killed_at = std::stoi(out);
+  ASSERT_FALSE(out.empty());
+  const std::string last = out.substr(out.find_last_of('\n', out.size() - 2) == std::string::npos
+                                          ? 0
+                                          : out.find_last_of('\n', out.size() - 2) + 1);
+  const int killed_at = std::stoi(last);
   EXPECT_GE(killed_at, 2);
   EXPECT_LT(killed_at, 4) << "the export finished before the kill";
   EXPECT_FALSE(fs::exists(resumed / "meta/info.json")) << "meta/ appears only with the whole dataset";

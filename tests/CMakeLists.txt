@@ -79,17 +79,11 @@ foreach(file package.json package-lock.json read_parquet.mjs read_parquet_arrow.
 endforeach()
 set_source_files_properties(replay/dataset/parquet_writer_test.cc PROPERTIES
   COMPILE_DEFINITIONS "EGOTWIN_PARQUET_READER_DIR=\"${EGOTWIN_PARQUET_READER_DIR}\"")
-# LeRobot's own compute_stats checks replay/dataset/feature_stats: a Python
-# with lerobot 0.6.1 (EGOTWIN_LEROBOT_PYTHON) and a folder holding lerobot
-# 0.3.3 for v2.1 (EGOTWIN_LEROBOT_V21_PATH), at configure or at run time.
-set(EGOTWIN_LEROBOT_PYTHON "" CACHE FILEPATH "Python with lerobot 0.6.1 for the statistics test")
-set(EGOTWIN_LEROBOT_V21_PATH "" CACHE PATH "Folder holding lerobot 0.3.3, put first on that Python's path")
-set_source_files_properties(replay/dataset/feature_stats_test.cc PROPERTIES COMPILE_DEFINITIONS
-  "EGOTWIN_STATS_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/dataset/lerobot_stats_reference.py\";EGOTWIN_LEROBOT_PYTHON_DEFAULT=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_LEROBOT_V21_PATH_DEFAULT=\"${EGOTWIN_LEROBOT_V21_PATH}\"")
 # A python with pyarrow and HF datasets reads our Parquet files back
 # (tests/support/readers_python.h); $EGOTWIN_PYTHON overrides it, and without
 # either those tests skip.
-set(EGOTWIN_PYTHON "" CACHE FILEPATH "A python with pyarrow and datasets, for the Parquet read-back tests")
+set(EGOTWIN_PYTHON "${PROJECT_BINARY_DIR}/venvs/lerobot/bin/python" CACHE FILEPATH
+  "A python with pyarrow and datasets, for the Parquet read-back tests (the lerobot venv has both)")
 set_property(SOURCE replay/dataset/parquet_writer_test.cc replay/dataset/parquet_readback_test.cc
   replay/dataset/parquet_reader_test.cc
   APPEND PROPERTY COMPILE_DEFINITIONS "EGOTWIN_PYTHON_DEFAULT=\"${EGOTWIN_PYTHON}\"")
@@ -134,6 +128,10 @@ set(EGOTWIN_LEROBOT_PYTHON "${PROJECT_BINARY_DIR}/venvs/lerobot/bin/python" CACH
   "Python of a venv with lerobot 0.6.1 (LeRobot v3.0), h5py and pyarrow")
 set(EGOTWIN_LEROBOT_V21_PYTHON "${PROJECT_BINARY_DIR}/venvs/lerobot-v21/bin/python" CACHE FILEPATH
   "Python of a venv with lerobot 0.3.x (LeRobot v2.1), h5py and pyarrow")
+# LeRobot's own compute_stats checks replay/dataset/feature_stats, in the same
+# venvs ($EGOTWIN_LEROBOT_PYTHON, $EGOTWIN_LEROBOT_V21_PYTHON override them).
+set_source_files_properties(replay/dataset/feature_stats_test.cc PROPERTIES COMPILE_DEFINITIONS
+  "EGOTWIN_STATS_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/replay/dataset/lerobot_stats_reference.py\";EGOTWIN_LEROBOT_PYTHON_DEFAULT=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_LEROBOT_V21_PYTHON_DEFAULT=\"${EGOTWIN_LEROBOT_V21_PYTHON}\"")
 if(EGOTWIN_WITH_EGL)
   set(lerobot_checks "${CMAKE_CURRENT_SOURCE_DIR}/python")
   set(lerobot_exports "${CMAKE_CURRENT_BINARY_DIR}/lerobot-exports")

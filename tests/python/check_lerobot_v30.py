@@ -4,11 +4,12 @@ chunk, compared with the same logs' ALOHA export.
 
   python check_lerobot_v30.py EXPORTS_DIR
 
-EXPORTS_DIR as tests/python/export_logs.py writes it: lerobot-v30/ (or,
-before the v3.0 writer, only lerobot-v21/) and aloha/. Without lerobot-v30/
-the v2.1 export is first converted by LeRobot's own converter
-(lerobot.scripts.convert_dataset_v21_to_v30.convert_dataset, local root, no
-push) in a copy beside it, lerobot-v21.v30/; the checks then run on the copy.
+EXPORTS_DIR as tests/python/export_logs.py writes it: lerobot-v30/,
+lerobot-v21/ and aloha/. The v2.1 export is also converted by LeRobot's own
+converter (lerobot.scripts.convert_dataset_v21_to_v30.convert_dataset, local
+root, no push) in a copy beside it, lerobot-v21.v30/, and every item of the
+converted dataset must equal ours: the same values and the same decoded
+frames (both hold the same encoded frames, joined without re-encoding).
 
 Runs in the lerobot venv (scripts/python-envs.sh); offline.
 """
@@ -18,6 +19,8 @@ import os
 import shutil
 import sys
 from pathlib import Path
+
+import numpy as np
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
@@ -43,14 +46,31 @@ def converted(root):
     return copy
 
 
+def check_same_as_converted(ours, theirs, failures):
+    """Item by item, every key: LeRobot's conversion of our v2.1 export and
+    our v3.0 export give the same tensors."""
+    failures.check(len(ours) == len(theirs), f"{len(ours)} items in ours, {len(theirs)} in the converted")
+    compared = 0
+    for i in range(min(len(ours), len(theirs))):
+        a, b = ours[i], theirs[i]
+        failures.check(set(a) == set(b), f"item {i}: keys {sorted(set(a) ^ set(b))} in only one of them")
+        for key in set(a) & set(b):
+            x, y = lc.as_numpy(a[key]), lc.as_numpy(b[key])
+            same = x.shape == y.shape and x.dtype == y.dtype and np.array_equal(x, y)
+            failures.check(same, f"item {i}: {key} differs from the converted v2.1 export's")
+        compared += 1
+    print(f"{compared} items equal to lerobot's conversion of our v2.1 export")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     exports = Path(sys.argv[1]).resolve()
     aloha_dir = exports / "aloha"
     root = exports / "lerobot-v30"
+    conversion = converted(exports / "lerobot-v21")
     if not root.exists():
-        root = converted(exports / "lerobot-v21")
+        root = conversion
     version = json.loads((root / "meta/info.json").read_text()).get("codebase_version")
     if version != "v3.0":
         sys.exit(f"{root}/meta/info.json: codebase_version {version!r}, expected 'v3.0'")
@@ -65,6 +85,10 @@ def main():
     failures.check(dataset.num_episodes == info["total_episodes"], "episode count differs from info.json")
     lc.check_items(dataset, lc.load_aloha(aloha_dir), info, dataset.tolerance_s, failures)
     lc.check_parquet(root, failures)
+    if root != conversion:
+        theirs = LeRobotDataset("egotwin/converted", root=conversion,
+                                delta_timestamps={"action": [t / fps for t in range(lc.ACTION_HORIZON)]})
+        check_same_as_converted(dataset, theirs, failures)
     lc.finish(failures, f"LeRobot {lerobot_version} on {root}")
 
 

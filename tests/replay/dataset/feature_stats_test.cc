@@ -169,14 +169,14 @@ TEST(FeatureStats, MatchLeRobotsComputeStats) {
 
   const char* env = std::getenv("EGOTWIN_LEROBOT_PYTHON");
   const std::string python = env && *env ? env : EGOTWIN_LEROBOT_PYTHON_DEFAULT;
-  const char* env21 = std::getenv("EGOTWIN_LEROBOT_V21_PATH");
-  const std::string v21 = env21 && *env21 ? env21 : EGOTWIN_LEROBOT_V21_PATH_DEFAULT;
+  const char* env21 = std::getenv("EGOTWIN_LEROBOT_V21_PYTHON");
+  const std::string v21 = env21 && *env21 ? env21 : EGOTWIN_LEROBOT_V21_PYTHON_DEFAULT;
   if (python.empty() || !fs::exists(python)) {
     fs::remove_all(dir);
     GTEST_SKIP() << "EGOTWIN_LEROBOT_PYTHON (a Python with lerobot 0.6.1) is not set; LeRobot's statistics not compared";
   }
   const std::string cmd = python + " " + EGOTWIN_STATS_SCRIPT + " --ours " + (dir / "ours.json").string() +
-                          (v21.empty() ? "" : " --v21-path " + v21) + " --report " + (dir / "report.json").string();
+                          (v21.empty() ? "" : " --v21-python " + v21) + " --report " + (dir / "report.json").string();
   const int rc = std::system(cmd.c_str());
   std::ifstream report_in(dir / "report.json");
   std::string report((std::istreambuf_iterator<char>(report_in)), {});

@@ -1,7 +1,8 @@
 """LeRobot's own statistics on the inputs feature_stats_test.cc wrote, compared with ours.
 
-Run by the test with a Python that has lerobot 0.6.1; --v21-path names a folder holding
-lerobot 0.3.3, which a child process of this script puts first on its path. Tolerance:
+Run by the test with a Python that has lerobot 0.6.1; --v21-python names a Python that has
+lerobot 0.3.3 (the lerobot-v21 venv of scripts/python-envs.sh), which runs this script's
+child for v2.1. Tolerance:
 values LeRobot keeps as float32 within 2 float32 ulps of the larger magnitude; float64 ones
 within 1e-12 relative; int64 ones and the JSON types (integer or float) exactly.
 """
@@ -109,7 +110,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ours", required=True)
     ap.add_argument("--report", required=True)
-    ap.add_argument("--v21-path")
+    ap.add_argument("--v21-python")
     ap.add_argument("--child", action="store_true")
     ap.add_argument("--version")
     args = ap.parse_args()
@@ -119,15 +120,13 @@ def main():
             json.dump(lerobot_stats(ours, d), sys.stdout)
         return 0
     report, failed = {}, False
-    runs = [("v30", None)] + ([("v21", args.v21_path)] if args.v21_path else [])
-    if not args.v21_path:
-        report["v21"] = "skipped: no --v21-path (a folder holding lerobot 0.3.3)"
-    for version, path in runs:
-        env = dict(os.environ)
-        if path:
-            env["PYTHONPATH"] = path + os.pathsep + env.get("PYTHONPATH", "")
-        run = subprocess.run([sys.executable, __file__, "--ours", args.ours, "--report", "-", "--child"],
-                             env=env, capture_output=True, text=True)
+    have_v21 = bool(args.v21_python) and os.path.exists(args.v21_python)
+    runs = [("v30", sys.executable)] + ([("v21", args.v21_python)] if have_v21 else [])
+    if not have_v21:
+        report["v21"] = f"skipped: no Python with lerobot 0.3.3 ({args.v21_python or 'none given'})"
+    for version, python in runs:
+        run = subprocess.run([python, __file__, "--ours", args.ours, "--report", "-", "--child"],
+                             env=dict(os.environ), capture_output=True, text=True)
         if run.returncode != 0:
             report[version] = {"error": run.stderr[-3000:]}
             failed = True

@@ -48,7 +48,9 @@ lerobot_v30=(
 # torch 2.14.1: its PyAV path decodes with torchvision.io.VideoReader
 # (lerobot/datasets/video_utils.py, tag v0.3.3), which torchvision 0.29 no
 # longer has, and torchcodec<0.6 needs torch<2.8.
-lerobot_v21=("lerobot==0.3.3" h5py)
+# The versions it resolved to are kept in tests/python/lerobot-v21-constraints.txt:
+# the same every time, and no resolving.
+lerobot_v21=("lerobot==0.3.3" h5py -c "$(cd "$(dirname "$0")/.." && pwd)/tests/python/lerobot-v21-constraints.txt")
 
 # python_for VERSION: the interpreter for a Python minor version, or nothing.
 python_for() {

@@ -10,6 +10,7 @@
 namespace egotwin::cli {
 
 void addMergeCommand(CLI::App& app, std::function<int()>& command) {
+#if EGOTWIN_HAVE_EGL  // the dataset writers come with the renderer
   struct Args {
     std::vector<std::string> datasets;
     std::string out;
@@ -28,6 +29,10 @@ void addMergeCommand(CLI::App& app, std::function<int()>& command) {
       return 0;
     };
   });
+#else
+  (void)app;
+  (void)command;
+#endif
 }
 
 }  // namespace egotwin::cli

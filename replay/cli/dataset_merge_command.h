@@ -8,7 +8,8 @@
 
 namespace egotwin::cli {
 
-// Adds the subcommand; when it is chosen, `command` runs the merge.
+// Adds the subcommand (in a build with EGL, which the dataset writers come
+// with); when it is chosen, `command` runs the merge.
 void addMergeCommand(CLI::App& app, std::function<int()>& command);
 
 }  // namespace egotwin::cli

@@ -187,7 +187,6 @@ egotwin::replay::CommandHooks cliHooks() {
 }
 
 using LogArgs = egotwin::replay::LogSource;
-
 void addLogOptions(CLI::App* cmd, LogArgs& a) {
   cmd->add_option("log", a.log, "the log: native .jsonl or .csv (docs/log-format.md), or a file --from reads")
       ->required();
@@ -562,14 +561,13 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
       ->capture_default_str();
   addChoiceOption<egotwin::replay::Overlay>(export_cmd, "--overlay", export_args.overlay,
                                             "skeleton (the finger skeletons, the default) or none");
-  addChoiceOption<egotwin::replay::VideoCodecChoice>(
-      export_cmd, "--video-codec", export_args.video_codec,
-      "auto (AV1 with libsvtav1 as LeRobot encodes, the default; H.264 where FFmpeg lacks it), av1 or h264");
+  addChoiceOption<egotwin::replay::VideoCodecChoice>(export_cmd, "--video-codec", export_args.video_codec,
+                                                     "auto (AV1 as LeRobot encodes; else H.264), av1 or h264");
   export_cmd->add_option("--lod", export_args.lod, "draw meshes simplified to this fraction of their triangles, 0.01 to 1")
       ->capture_default_str();
   export_cmd->add_option("--duration", export_args.duration, "export only each log's first S seconds (0: all)");
-  export_cmd->add_option("--first-episode", export_args.first_episode, "a shard: its episode 0 is the whole "
-                         "export's episode N (merge orders shards by it)")->check(CLI::NonNegativeNumber);
+  export_cmd->add_option("--first-episode", export_args.first_episode, "a shard: its episode 0 is episode N of the "
+                         "whole export (merge orders shards by it)")->check(CLI::NonNegativeNumber);
   export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
   addModelSourceOption(export_cmd, export_args.replay.robot.model_source);
@@ -675,9 +673,7 @@ int main(int argc, char** argv) {
   addReplayCommand(app, inv);
   addRenderCommand(app, inv);
   addExportCommand(app, inv);
-#if EGOTWIN_HAVE_EGL
   egotwin::cli::addMergeCommand(app, inv.command);
-#endif
   addAuditCommand(app, inv);
   addSynthCommand(app, inv);
   addAllowedPairsCommand(app, inv);

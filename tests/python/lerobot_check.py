@@ -112,7 +112,10 @@ class ImageErrors:
         failures.check(mean <= IMAGE_MEAN_ABS_MAX and off <= IMAGE_OFF_64_MAX and peak <= IMAGE_MAX_ABS_MAX,
                        f"{where}: {cam} mean abs error {mean:.3f}, {off:.5f} off by > 64, largest {peak}")
         for j in (k - 1, k + 1):
-            if 0 <= j < len(frames):
+            # Only where the neighbour itself differs from this frame by more
+            # than twice the codec's error: a still scene's frames are alike.
+            if 0 <= j < len(frames) and float(np.abs(frames[j].astype(np.int16) -
+                                                       frames[k].astype(np.int16)).mean()) > 2 * mean:
                 other = float(np.abs(got - frames[j].astype(np.int16)).mean())
                 failures.check(mean < other, f"{where}: {cam} is nearer ALOHA frame {j} ({other:.3f}) "
                                              f"than its own ({mean:.3f})")
@@ -203,6 +206,8 @@ def _check_column(path, name, column, feature, failures):
     where = f"{path}: column {name}"
     failures.check(column.null_count == 0, f"{where} has {column.null_count} nulls")
     t = column.type
+    if isinstance(t, pa.ExtensionType):  # HF's Array2D: nested lists underneath
+        t = t.storage_type
     if shape == [1] and not _is_list(t):
         ok = t == want or (want == pa.string() and pa.types.is_large_string(t))
         failures.check(ok, f"{where} is {t}, info.json declares {feature['dtype']}")

@@ -201,7 +201,7 @@ TEST(Cli, BadOptionValuesNameTheFlag) {
   const std::string out = " --out '" + (dir.path() / "out").string() + "'";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"render '" + log + "' --overlay foo", "--overlay: 'foo' is not one of skeleton, none"},
-      {"export '" + log + "' --format rosbag", "--format: 'rosbag' is not one of lerobot, aloha"},
+      {"export '" + log + "' --format rosbag", "--format: 'rosbag' is not one of lerobot, lerobot-v2.1, aloha"},
       {"replay '" + log + "' --hands three", "--hands: 'three' is not one of left, right, both"},
       {"replay '" + log + "' --model-source cloud", "--model-source: 'cloud' is not one of embedded, vendor"},
       {"replay '" + log + "' --rate 5000", "--rate: expected 0 < rate <= 1000"},

@@ -382,7 +382,7 @@ TEST_F(ServerTest, BadOptionValuesAreRefusedNamingTheOption) {
   const std::vector<Case> cases = {
       {"render", {{"overlay", "foo"}}, "options.overlay: 'foo' is not one of skeleton, none"},
       {"export", {{"overlay", "foo"}}, "options.overlay"},
-      {"export", {{"format", "rosbag"}}, "options.format: 'rosbag' is not one of lerobot, aloha"},
+      {"export", {{"format", "rosbag"}}, "options.format: 'rosbag' is not one of lerobot, lerobot-v2.1, aloha"},
       {"export", {{"embodiment", "cat"}}, "robot, human, both"},
       {"export", {{"fps", 0}}, "options.fps"},
       {"export", {{"fps", 12.5}}, "options.fps: expected a whole number"},

@@ -196,11 +196,18 @@ NodePtr columnField(const ParquetColumn& c) {
 
 }  // namespace
 
-std::string arrowSchemaMessage(const ParquetSchema& schema) {
+std::string arrowSchemaMessage(const ParquetSchema& schema,
+                               const std::vector<std::pair<std::string, std::string>>& metadata) {
   std::vector<NodePtr> fields;
   for (const auto& c : schema.columns()) fields.push_back(columnField(c));
-  // Schema { endianness 0 (Little, the default), fields 1 }.
-  const NodePtr schema_table = table({ref(1, vector(std::move(fields)))});
+  // Schema { endianness 0 (Little, the default), fields 1, custom_metadata 2 }.
+  std::vector<Node::Field> members = {ref(1, vector(std::move(fields)))};
+  if (!metadata.empty()) {
+    std::vector<NodePtr> pairs;
+    for (const auto& [key, value] : metadata) pairs.push_back(keyValue(key, value));
+    members.push_back(ref(2, vector(std::move(pairs))));
+  }
+  const NodePtr schema_table = table(std::move(members));
   // Message.fbs: Message { version 0 (MetadataVersion V5 = 4), header_type 1
   // (MessageHeader Schema = 1), header 2, bodyLength 3 (0, the default) }.
   const NodePtr message = table({scalar(0, 2, 4), scalar(1, 1, 1), ref(2, schema_table)});
@@ -211,7 +218,10 @@ std::string arrowSchemaMessage(const ParquetSchema& schema) {
   return out + flatbuffer;
 }
 
-std::string arrowSchemaMetadata(const ParquetSchema& schema) { return base64Encode(arrowSchemaMessage(schema)); }
+std::string arrowSchemaMetadata(const ParquetSchema& schema,
+                                const std::vector<std::pair<std::string, std::string>>& metadata) {
+  return base64Encode(arrowSchemaMessage(schema, metadata));
+}
 
 std::string base64Encode(std::string_view bytes) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 #include <string_view>
 
 #include "replay/dataset/parquet_writer.h"
@@ -24,11 +26,16 @@ namespace egotwin::replay {
 //   kString utf8, kStringList list<utf8>,
 //   kFloat32List fixed_size_list<float>[length] (list<float> for length 0),
 //   a matrix list<list<float>> tagged as HF's Array2D extension type.
-std::string arrowSchemaMessage(const ParquetSchema& schema);
+// `metadata` goes into the Schema's custom_metadata, where pyarrow keeps a
+// table's key-value metadata (readers that find ARROW:schema take a file's
+// metadata from there: pandas' index, HF's features).
+std::string arrowSchemaMessage(const ParquetSchema& schema,
+                               const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
 // arrowSchemaMessage() in standard base64 with padding, the form pyarrow
 // writes and reads under the `ARROW:schema` key.
-std::string arrowSchemaMetadata(const ParquetSchema& schema);
+std::string arrowSchemaMetadata(const ParquetSchema& schema,
+                                const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
 std::string base64Encode(std::string_view bytes);
 

@@ -123,7 +123,8 @@ std::string fileMetaData(const ParquetSchema& schema, const std::vector<RowGroup
   t.listField(4, CompactWriter::kStruct, row_groups.size());
   for (std::size_t g = 0; g < row_groups.size(); ++g) writeRowGroup(t, row_groups[g], g, schema);
   // ARROW:schema first, as pyarrow puts it; then the caller's entries.
-  std::vector<std::pair<std::string, std::string>> metadata = {{"ARROW:schema", arrowSchemaMetadata(schema)}};
+  std::vector<std::pair<std::string, std::string>> metadata = {
+      {"ARROW:schema", arrowSchemaMetadata(schema, options.metadata)}};
   metadata.insert(metadata.end(), options.metadata.begin(), options.metadata.end());
   {
     t.listField(5, CompactWriter::kStruct, metadata.size());

@@ -108,6 +108,7 @@ json randomFrameDecode(const render::EglContext& context) {
     options.frame.cameras = {"ego"};
     rp::DatasetExport dataset(root, model, context, options);
     dataset.addLog(0, {"tomato_sorting", &replay, &timeline, &scene});
+    dataset.finish();
   }
   std::string out;
   const std::string script = std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/lerobot_decode.py";

@@ -55,7 +55,7 @@ lerobot_v21=("lerobot==0.3.3" h5py -c "$(cd "$(dirname "$0")/.." && pwd)/tests/p
 # python_for VERSION: the interpreter for a Python minor version, or nothing.
 python_for() {
   local v="$1" p
-  for p in /root/.pyenv/versions/"$v".*/bin/python"$v" "$(command -v "python$v" || true)"; do
+  for p in "${PYENV_ROOT:-$HOME/.pyenv}"/versions/"$v".*/bin/python"$v" "$(command -v "python$v" || true)"; do
     # pyenv's shims answer for versions they lack; ask the interpreter itself.
     if [[ -x "$p" ]] && "$p" -c "import sys; sys.exit(sys.version_info[:2] != tuple(map(int, '$v'.split('.'))))" 2>/dev/null; then
       echo "$p"

@@ -22,15 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-json readJson(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + ": cannot read (is this a LeRobot v3.0 export of egotwin?)");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p.string() + ": not JSON (" + e.what() + ")");
-  }
-}
+json readJson(const fs::path& p) { return readMetaJson(p, "is this a LeRobot v3.0 export of egotwin?"); }
 
 // One input dataset, as its meta/ describes it.
 struct Source {

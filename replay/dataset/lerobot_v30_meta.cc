@@ -1,5 +1,6 @@
 #include "replay/dataset/lerobot_v30_meta.h"
 
+#include <fstream>
 #include <functional>
 #include <stdexcept>
 
@@ -169,6 +170,16 @@ void writeTasks(const fs::path& root, const std::vector<std::string>& tasks) {
 }
 
 }  // namespace
+
+json readMetaJson(const fs::path& path, const std::string& hint) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read" + (hint.empty() ? "" : " (" + hint + ")"));
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path.string() + ": not JSON (" + e.what() + ")");
+  }
+}
 
 json layoutToJson(const EpisodeLayout& ep) {
   json videos = json::array();

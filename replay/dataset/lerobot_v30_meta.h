@@ -50,6 +50,10 @@ struct LeRobotV30Meta {
 nlohmann::json layoutToJson(const EpisodeLayout& ep);
 EpisodeLayout layoutFromJson(const nlohmann::json& j, std::size_t cameras);
 
+// A JSON file of meta/ (or the staging), parsed. Throws std::runtime_error
+// naming the file when it cannot be read (adding `hint`) or is not JSON.
+nlohmann::json readMetaJson(const std::filesystem::path& path, const std::string& hint = "");
+
 // Writes meta/ under `root`: egotwin_episodes.jsonl, tasks.parquet, the
 // episodes table, stats.json, then info.json, the commit point.
 void writeLeRobotV30Meta(const std::filesystem::path& root, const LeRobotV30Meta& meta);

@@ -27,16 +27,6 @@ std::string padded(std::size_t v, int width) {
   return s;
 }
 
-json readJson(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + ": cannot read");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p.string() + ": not JSON (" + e.what() + ")");
-  }
-}
-
 StagedEpisode stagedFromJson(const json& j, const fs::path& where, std::size_t cameras) {
   try {
     StagedEpisode s;
@@ -110,7 +100,7 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
   std::error_code ec;
   if (fs::exists(info_file) && fs::exists(records_file)) {
     // A finished dataset: its episodes are the records meta/ describes.
-    const json info = readJson(info_file);
+    const json info = readMetaJson(info_file);
     if (info.value("codebase_version", "") != "v3.0")
       throw std::runtime_error(info_file.string() + ": codebase_version is not v3.0");
     const std::size_t n = info.at("total_episodes").get<std::size_t>();
@@ -137,7 +127,7 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
     fs::remove(root_ / file, ec);
   std::size_t e = 0;
   for (; fs::exists(stagingDir(e) / "episode.json"); ++e) {
-    staged_.push_back(stagedFromJson(readJson(stagingDir(e) / "episode.json"), stagingDir(e) / "episode.json",
+    staged_.push_back(stagedFromJson(readMetaJson(stagingDir(e) / "episode.json"), stagingDir(e) / "episode.json",
                                      cameras_.size()));
     kept(staged_.back().record);
   }

@@ -37,33 +37,44 @@ constexpr double kSeconds = 4;
 constexpr double kDecodeSeconds = 60;  // the episode LeRobot decodes from
 constexpr int kDecodeSamples = 100;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+// r1pro_tesollo on the embedded models replaying a synthetic tomato-sorting
+// log of `seconds` (seed 1) in its scene.
+struct TomatoSorting {
+  std::shared_ptr<const twin::RobotModel> model = test::preset("r1pro_tesollo");
+  std::string assets = rp::findAssetsDir();
+  rp::Timeline timeline;
+  twin::TaskScene scene;
+  rp::Replay replay;
+
+  explicit TomatoSorting(double seconds)
+      : timeline(rp::synthesizeLog(synth(seconds)), 100),
+        scene(twin::loadTaskScene(assets + "/scenes/tomato_sorting.yaml")),
+        replay(model, maps(model, assets), retarget::loadWristCalibration(assets + "/calibration/quest_r1pro.yaml")) {}
+
+  static rp::SynthOptions synth(double seconds) {
+    rp::SynthOptions o;
+    o.scenario = rp::SynthScenario::kTomatoSorting;
+    o.duration_s = seconds;
+    return o;
+  }
+  static std::array<std::shared_ptr<const retarget::HandMap>, 2> maps(
+      const std::shared_ptr<const twin::RobotModel>& model, const std::string& assets) {
+    const auto config = retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", assets + "/maps"));
+    return {std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
+            std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
+  }
+};
 
 json measure(const render::EglContext& context, rp::DatasetFormat format, rp::EmbodimentChoice embodiment,
              double seconds) {
-  const auto model = test::preset("r1pro_tesollo");
-  const std::string assets = rp::findAssetsDir();
-  const auto config = retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", assets + "/maps"));
-  const std::array<std::shared_ptr<const retarget::HandMap>, 2> maps = {
-      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
-      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
-  rp::SynthOptions synth;
-  synth.scenario = rp::SynthScenario::kTomatoSorting;
-  synth.duration_s = seconds;
-  const rp::Timeline timeline(rp::synthesizeLog(synth), 100);
-  const auto scene = twin::loadTaskScene(assets + "/scenes/tomato_sorting.yaml");
-  rp::Replay replay(model, maps, retarget::loadWristCalibration(assets + "/calibration/quest_r1pro.yaml"));
+  TomatoSorting rig(seconds);
   test::TempDir dir;
   rp::DatasetExportOptions options;
   options.format = format;
   options.fps = 30;
   options.embodiment = embodiment;
-  rp::DatasetExport dataset((dir.path() / "ds").string(), model, context, options);
-  const rp::ExportSource source{"tomato_sorting", &replay, &timeline, &scene};
+  rp::DatasetExport dataset((dir.path() / "ds").string(), rig.model, context, options);
+  const rp::ExportSource source{"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene};
   const auto start = Clock::now();
   const int episodes = dataset.addLog(0, source);
   dataset.finish();
@@ -89,30 +100,19 @@ json randomFrameDecode(const render::EglContext& context) {
   const std::string python = env && *env ? env : EGOTWIN_LEROBOT_PYTHON;
   if (!std::filesystem::exists(python))
     return "not measured: no lerobot venv at " + python + " (scripts/python-envs.sh BUILD_DIR builds it)";
-  const auto model = test::preset("r1pro_tesollo");
-  const std::string assets = rp::findAssetsDir();
-  const auto config = retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", assets + "/maps"));
-  const std::array<std::shared_ptr<const retarget::HandMap>, 2> maps = {
-      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kLeft),
-      std::make_shared<retarget::HandMap>(config, model, twin::HandSide::kRight)};
-  rp::SynthOptions synth;
-  synth.scenario = rp::SynthScenario::kTomatoSorting;
-  synth.duration_s = kDecodeSeconds;
-  const rp::Timeline timeline(rp::synthesizeLog(synth), 100);
-  const auto scene = twin::loadTaskScene(assets + "/scenes/tomato_sorting.yaml");
-  rp::Replay replay(model, maps, retarget::loadWristCalibration(assets + "/calibration/quest_r1pro.yaml"));
+  TomatoSorting rig(kDecodeSeconds);
   test::TempDir dir;
   const std::string root = (dir.path() / "ds").string();
   {
     rp::DatasetExportOptions options;
     options.frame.cameras = {"ego"};
-    rp::DatasetExport dataset(root, model, context, options);
-    dataset.addLog(0, {"tomato_sorting", &replay, &timeline, &scene});
+    rp::DatasetExport dataset(root, rig.model, context, options);
+    dataset.addLog(0, {"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene});
     dataset.finish();
   }
   std::string out;
   const std::string script = std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/lerobot_decode.py";
-  const int rc = test::run(quote(python) + " " + quote(script) + " " + quote(root) +
+  const int rc = test::run(test::shellQuote(python) + " " + test::shellQuote(script) + " " + test::shellQuote(root) +
                                " observation.images.ego " + std::to_string(kDecodeSamples),
                            out);
   // The JSON is the last line; LeRobot logs its backend choice before it.

@@ -6,6 +6,7 @@ add_library(egotwin_twin
   collision_geometry.cc
   convex_decomposition.cc
   decomposition_cache.cc
+  hand_contact.cc
   hand_poses.cc
   hand_skeleton.cc
   human_hand.cc
@@ -19,6 +20,7 @@ add_library(egotwin_twin
   self_collision.cc
   task_scene.cc
   urdf_loader.cc
+  urdf_writer.cc
   atomic_file.cc
   yaml_file.cc
 )

@@ -1,4 +1,5 @@
 #include "twin/bullet_world.h"
+#include "twin/hand_contact.h"
 
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
@@ -120,6 +121,7 @@ struct World::Impl {
   std::map<const TriangleMesh*, btConvexHullShape*> hulls;
   std::vector<int> q_link;                 // coordinate -> Bullet link index
   KinematicsData kinematics;               // scratch for gravity compensation and inverse dynamics
+  std::unique_ptr<HandContact> hand_contact;  // hand self-contact on the drive; null with Bullet's rows or none
   Eigen::VectorXd q, qd, qdd, tau, tau_gravity, zero;
   Eigen::VectorXd q_target, qd_target;     // the PD's targets, rad or m and per s, (nq)
   Eigen::VectorXd effort, speed;           // per coordinate: N m or N, rad/s or m/s
@@ -279,6 +281,17 @@ struct World::Impl {
   }
 };
 
+std::vector<std::pair<int, int>> handSelfContactPairs(const RobotModel& m) {
+  const int nlinks = static_cast<int>(m.link_name.size());
+  const std::vector<int> bodies = m.rigidBodies();
+  std::vector<std::pair<int, int>> pairs;
+  for (int a = 0; a < nlinks; ++a)
+    for (int b = a + 1; b < nlinks; ++b)
+      if (!m.link_mount[a].empty() && m.link_mount[a] == m.link_mount[b] && !m.adjacentBodies(bodies, a, b))
+        pairs.emplace_back(a, b);
+  return pairs;
+}
+
 World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
     : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>(*model_)) {
   gContactBreakingThreshold = kContactThreshold;
@@ -325,17 +338,14 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
   w.body->finalizeMultiDof();
   w.body->setLinearDamping(0);
   w.body->setAngularDamping(0);
-  w.body->setHasSelfCollision(options_.hand_self_contact);
-  if (options_.hand_self_contact) {
+  w.body->setHasSelfCollision(bulletHandContact());
+  if (options_.hand_self_contact && !bulletHandContact())
+    w.hand_contact = std::make_unique<HandContact>(model_);
+  if (bulletHandContact()) {
     w.filter.body = w.body;
     w.filter.links = nlinks;
     w.filter.allowed.assign(static_cast<std::size_t>(nlinks) * nlinks, 0);
-    const std::vector<int> bodies = m.rigidBodies();
-    for (int a = 0; a < nlinks; ++a)
-      for (int b = 0; b < nlinks; ++b)
-        if (a != b && !m.link_mount[a].empty() && m.link_mount[a] == m.link_mount[b] &&
-            !m.adjacentBodies(bodies, a, b))
-          w.filter.allowed[a * nlinks + b] = 1;
+    for (const auto& [a, b] : handSelfContactPairs(m)) w.filter.allowed[a * nlinks + b] = w.filter.allowed[b * nlinks + a] = 1;
     w.world.getPairCache()->setOverlapFilterCallback(&w.filter);
   }
   w.world.addMultiBody(w.body);
@@ -430,6 +440,10 @@ void World::setTargets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& q
   }
 }
 
+bool World::bulletHandContact() const {
+  return options_.hand_self_contact && (options_.bullet_hand_contact || options_.motor_rows);
+}
+
 void World::step() {
   const double h = 1.0 / options_.physics_hz;
   if (!options_.motor_rows) driveJoints();
@@ -465,6 +479,10 @@ void World::driveJoints() {
                           options_.velocity_gain * (w.qd_target[c] - w.qd[c]) + w.qd[c],
                       -w.speed[c], w.speed[c]);
   }
+  forwardKinematics(m, w.q, w.kinematics);
+  if (w.hand_contact && w.hand_contact->project(w.kinematics, h, v) > 0)
+    for (int c = 0; c < m.nq; ++c)
+      if (!m.isMimic(c)) v[c] = std::clamp(v[c], -w.speed[c], w.speed[c]);
   for (int c = 0; c < m.nq; ++c) {
     if (!m.isMimic(c)) continue;
     const int l = m.q_mimic_leader[c];
@@ -472,7 +490,6 @@ void World::driveJoints() {
     v[c] = m.q_mimic_multiplier[c] * v[l] + kGearErp * (gear - w.q[c]) / h;
   }
   for (int c = 0; c < m.nq; ++c) w.qdd[c] = (v[c] - w.qd[c]) / h;
-  forwardKinematics(m, w.q, w.kinematics);
   const Eigen::Vector3d g(0, 0, options_.gravity ? -9.81 : 0);
   w.inverseDynamics(m, w.qdd, g, true, w.tau);
   if (options_.gravity && options_.gravity_compensation) {

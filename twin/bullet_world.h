@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "twin/kinematics.h"
@@ -50,6 +51,11 @@ struct WorldOptions {
   // arms or each other here. Needs geometry that is clear of itself in the
   // open hand: the embedded models' (docs/models.md), not the vendor hulls.
   bool hand_self_contact = false;
+  // How: false (default), as constraints on the computed-torque drive's
+  // commanded velocities (twin/hand_contact.h, frictionless); true, or with
+  // motor rows, as Bullet's contact rows (normal and friction rows per
+  // contact point, each a pass over the tree: several times slower).
+  bool bullet_hand_contact = false;
   // Bullet limit rows on every revolute and prismatic joint. The hard stop
   // after each step keeps every coordinate inside its limits either way;
   // the rows add the limit's reaction inside the step. Bullet makes a
@@ -57,6 +63,11 @@ struct WorldOptions {
   // puts it), two rows each, each O(links) on one multibody.
   bool limit_rows = true;
 };
+
+// The link pairs that collide under hand_self_contact: two links of one
+// hand, not of one rigid body nor of two bodies joined by a movable joint.
+// Each pair once, link_a < link_b, in link order.
+std::vector<std::pair<int, int>> handSelfContactPairs(const RobotModel& model);
 
 class World {
  public:
@@ -87,6 +98,7 @@ class World {
 
  private:
   struct Impl;
+  bool bulletHandContact() const;
   void compensateGravity();
   void driveJoints();
   std::shared_ptr<const RobotModel> model_;

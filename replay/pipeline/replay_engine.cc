@@ -57,6 +57,7 @@ std::unique_ptr<twin::World> makeWorld(std::shared_ptr<const twin::RobotModel> m
   wo.physics_hz = o.physics_hz;
   wo.control_hz = control_hz;
   wo.hand_self_contact = o.hand_self_contact;
+  wo.bullet_hand_contact = o.bullet_hand_contact;
   wo.solver_iterations = o.solver_iterations;
   wo.solver_residual = o.solver_residual;
   wo.limit_rows = o.limit_rows;

@@ -38,6 +38,7 @@ struct ReplayOptions {
   bool physics = true;           // Bullet PD at physics_hz; false: achieved = targets (kinematic)
   double physics_hz = 1000;      // Hz
   bool hand_self_contact = true;  // hand links collide with each other in the Bullet world
+  bool bullet_hand_contact = false;  // twin::WorldOptions::bullet_hand_contact: as Bullet's contact rows
   double arm_velocity_scale = 1.0;  // of the URDF velocity limits, for the IK's step limit
   // The Bullet solver's sweeps per step, at most, and the squared residual
   // that ends them early (twin::WorldOptions, docs/physics.md).

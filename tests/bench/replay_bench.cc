@@ -2,7 +2,8 @@
 // second) on one core, physics at 1 kHz, over the bundled hand-exercise
 // and tomato-sorting logs (the first 4 s of each), for the default solver
 // settings, the other ones the replay offers and the motor-row PD it
-// replaced, each with its tracking error (achieved - target q per group).
+// replaced, each with its tracking error (achieved - target q per group);
+// on the boxing and packaging logs the hand-contact models alone.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -29,8 +30,9 @@ nlohmann::json benchReplay() {
   struct Variant {
     const char* name;
     int iterations;
-    bool limit_rows, self_contact, motor_rows;
+    bool limit_rows, self_contact, motor_rows, bullet_contact = false;
   } variants[] = {{"default", 100, true, true, false},
+                  {"bullet_self_contact", 100, true, true, false, true},
                   {"iterations_30", 30, true, true, false},
                   {"iterations_10", 10, true, true, false},
                   {"no_limit_rows", 100, false, true, false},
@@ -39,7 +41,12 @@ nlohmann::json benchReplay() {
                   {"motor_rows_iterations_30_no_limit_rows", 30, false, true, true}};
   // Tracking error (achieved - target) per group, rms and max over frames.
   const std::vector<std::string> groups = {"left_arm", "right_arm", "left_hand", "right_hand"};
-  for (const char* log_name : {"synthetic_hand_exercise.jsonl", "synthetic_tomato_sorting.jsonl"}) {
+  // Every variant on the first two logs; the contact models alone on the others.
+  const std::vector<std::string> contact_only = {"default", "bullet_self_contact", "no_self_contact"};
+  for (const char* log_name : {"synthetic_hand_exercise.jsonl", "synthetic_tomato_sorting.jsonl",
+                               "synthetic_boxing.jsonl", "synthetic_packaging.jsonl"}) {
+    const bool all_variants = std::string(log_name).find("boxing") == std::string::npos &&
+                              std::string(log_name).find("packaging") == std::string::npos;
     replay::TeleopLog log = replay::readLog(assets + "/logs/" + log_name);
     replay::TimelineOptions to;
     // The first 4 s: enough frames for a steady figure, short enough for CI-sized runs.
@@ -47,11 +54,13 @@ nlohmann::json benchReplay() {
     const replay::Timeline timeline(log, to);
     const std::string key = std::filesystem::path(log_name).stem().string();
     for (const Variant& v : variants) {
+      if (!all_variants && std::find(contact_only.begin(), contact_only.end(), v.name) == contact_only.end()) continue;
       replay::ReplayOptions o;
       o.solver_iterations = v.iterations;
       o.limit_rows = v.limit_rows;
       o.hand_self_contact = v.self_contact;
       o.motor_rows = v.motor_rows;
+      o.bullet_hand_contact = v.bullet_contact;
       replay::Replay r(model, maps, calibration, o);
       std::size_t frames = 0;
       std::vector<double> sq(groups.size(), 0), max(groups.size(), 0);
@@ -81,6 +90,11 @@ nlohmann::json benchReplay() {
     }
   }
   out["realtime_factor"] = out["synthetic_tomato_sorting"]["default"]["realtime_factor"];
+  double slowest = INFINITY;
+  for (const auto& [log, figures] : out.items())
+    if (figures.is_object() && figures.contains("default"))
+      slowest = std::min(slowest, figures["default"]["realtime_factor"].get<double>());
+  out["slowest_log_realtime_factor"] = slowest;
   out["physics_hz"] = 1000;
   return out;
 }

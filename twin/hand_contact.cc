@@ -1,0 +1,88 @@
+#include "twin/hand_contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "twin/bullet_world.h"
+
+namespace egotwin::twin {
+
+HandContact::HandContact(std::shared_ptr<const RobotModel> model, HandContactOptions options)
+    : model_(model), options_(options), geometry_(model), pairs_(handSelfContactPairs(*model)) {
+  if (!(options_.margin >= 0) || !(options_.erp >= 0 && options_.erp <= 1) || options_.iterations < 1)
+    throw std::invalid_argument("HandContactOptions: margin >= 0, erp in [0, 1] and iterations >= 1");
+  const RobotModel& m = *model_;
+  // Pairs without geometry on both links never touch.
+  pairs_.erase(std::remove_if(pairs_.begin(), pairs_.end(),
+                              [&](const std::pair<int, int>& p) {
+                                return m.link_collisions[p.first].empty() || m.link_collisions[p.second].empty();
+                              }),
+               pairs_.end());
+  variable_of_.assign(m.nq, -1);
+  for (int c = 0; c < m.nq; ++c) {
+    if (m.isMimic(c) || m.link_mount[m.joint_child[m.q_joint[c]]].empty()) continue;
+    variable_of_[c] = static_cast<int>(coordinates_.size());
+    coordinates_.push_back(c);
+  }
+  for (int c = 0; c < m.nq; ++c)
+    if (m.isMimic(c) && variable_of_[m.q_mimic_leader[c]] >= 0) variable_of_[c] = variable_of_[m.q_mimic_leader[c]];
+  x_.resize(coordinates_.size());
+}
+
+HandContact::~HandContact() = default;
+
+int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& v) {
+  const RobotModel& m = *model_;
+  geometry_.closePairs(data, pairs_, options_.margin, close_, &cache_);
+  const int k = static_cast<int>(close_.size()), n = static_cast<int>(coordinates_.size());
+  last_contacts_ = 0;
+  if (k == 0 || n == 0) return 0;
+  A_.setZero(k, n);
+  b_.resize(k);
+  row_norm_.resize(k);
+  for (int i = 0; i < k; ++i) {
+    const LinkPairDistance& d = close_[i];
+    Eigen::Vector3d normal = d.p_b - d.p_a;
+    const double length = normal.norm();
+    // p_b - p_a = d n whether apart or inside; touching points give no direction.
+    if (length < 1e-12 || std::abs(d.distance) < 1e-12) {
+      row_norm_[i] = 0;
+      b_[i] = 0;
+      continue;
+    }
+    normal *= (d.distance > 0 ? 1.0 : -1.0) / length;
+    linkJacobian(m, data, d.link_a, data.X_WL[d.link_a].inverse() * d.p_a, J_a_);
+    linkJacobian(m, data, d.link_b, data.X_WL[d.link_b].inverse() * d.p_b, J_b_);
+    const Eigen::RowVectorXd row = normal.transpose() * (J_b_.topRows<3>() - J_a_.topRows<3>());
+    for (int c = 0; c < m.nq; ++c) {
+      const int var = variable_of_[c];
+      if (var < 0) continue;
+      // A follower moves multiplier times its leader: its column folds in.
+      A_(i, var) += m.isMimic(c) ? m.q_mimic_multiplier[c] * row[c] : row[c];
+    }
+    row_norm_[i] = A_.row(i).squaredNorm();
+    b_[i] = d.distance >= 0 ? -d.distance / h : -options_.erp * d.distance / h;
+  }
+  for (int j = 0; j < n; ++j) x_[j] = v[coordinates_[j]];
+  lambda_.setZero(k);
+  for (int sweep = 0; sweep < options_.iterations; ++sweep) {
+    double change = 0;
+    for (int i = 0; i < k; ++i) {
+      if (row_norm_[i] < 1e-18) continue;
+      const double r = A_.row(i).dot(x_) - b_[i];
+      const double next = std::max(0.0, lambda_[i] - r / row_norm_[i]);
+      const double step = next - lambda_[i];
+      if (step == 0) continue;
+      lambda_[i] = next;
+      x_ += step * A_.row(i).transpose();
+      change = std::max(change, std::abs(step) * std::sqrt(row_norm_[i]));
+    }
+    if (change < options_.tolerance) break;
+  }
+  for (int j = 0; j < n; ++j) v[coordinates_[j]] = x_[j];
+  last_contacts_ = static_cast<int>((lambda_.array() > 0).count());
+  return last_contacts_;
+}
+
+}  // namespace egotwin::twin

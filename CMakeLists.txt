@@ -14,6 +14,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(EGOTWIN_BUILD_TESTS "Build the test suite and the benchmark program" ON)
+option(EGOTWIN_PYTHON_MODULE "Build the Python package's core, egotwin._core (replay/python; needs nanobind)" OFF)
 option(EGOTWIN_WITH_EGL "Build the EGL/OpenGL renderer (render/renderer.h); off: everything else still builds" ON)
 
 include(GNUInstallDirs)
@@ -69,7 +70,14 @@ if(EGOTWIN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY assets/ DESTINATION ${EGOTWIN_INSTALL_ASSETS})
+# In a wheel (scikit-build-core), the executable goes to the environment's
+# bin/ and the assets to its share/egotwin/assets, where both the CLI and
+# the Python package look.
+if(SKBUILD)
+  install(DIRECTORY assets/ DESTINATION ${SKBUILD_DATA_DIR}/${EGOTWIN_INSTALL_ASSETS})
+else()
+  install(DIRECTORY assets/ DESTINATION ${EGOTWIN_INSTALL_ASSETS})
+endif()
 
 # Writes assets/models/ from the vendor URDFs (docs/models.md); not installed.
 add_executable(egotwin-derive-model scripts/derive_model.cc)

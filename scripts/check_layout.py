@@ -31,6 +31,8 @@ ALLOWED = {
                       "retarget", "render"],
     "replay/cli": ["replay/server", "replay/commands", "replay/report", "replay/dataset", "replay/pipeline",
                    "replay/log", "twin", "retarget", "render"],
+    "replay/python": ["replay/commands", "replay/report", "replay/dataset", "replay/pipeline", "replay/log", "twin",
+                      "retarget", "render"],
 }
 MAX_FILE_LINES = 700
 MAX_FUNCTION_LINES = 120

@@ -5,6 +5,11 @@
 #   BUILD_DIR/venvs/lerobot      Python 3.12, lerobot 0.6.1 (LeRobot v3.0)
 #   BUILD_DIR/venvs/lerobot-v21  Python 3.11, lerobot 0.3.3 (LeRobot v2.1, what openpi reads)
 #
+# and the one the package's tests run in (tests/python/test_package.py):
+#
+#   BUILD_DIR/venvs/egotwin      python3, the egotwin package (`pip install .`)
+#                                from BUILD_DIR's own build, and pytest
+#
 # Usage: scripts/python-envs.sh BUILD_DIR
 # Idempotent: each venv holds a marker with the list it was built from and is
 # left alone while that list is unchanged. A Python version that is missing is
@@ -111,8 +116,29 @@ make_env() {
   echo "python-envs: $name built in $((SECONDS - start)) s, $(du -sh "$dir" | cut -f1) on disk"
 }
 
+# The package, installed as `pip install .` does, but built in BUILD_DIR
+# (scikit-build-core's build-dir) so that the core compiled there is reused:
+# only the module is added. Its build requirements come first, without
+# isolation, so that the nanobind the build folder is configured with stays.
+package_env() {
+  local dir="$venvs/egotwin" root
+  root="$(cd "$(dirname "$0")/.." && pwd)"
+  local start=$SECONDS
+  if [[ ! -x "$dir/bin/python" ]]; then
+    python3 -m venv "$dir" || return 1
+  fi
+  "$dir/bin/pip" install -q "nanobind==3.1.0" "scikit-build-core==1.2.1" "numpy>=1.21" "pytest>=7" || return 1
+  echo "python-envs: installing the egotwin package from $build_dir"
+  "$dir/bin/pip" install -q --no-build-isolation --no-deps --force-reinstall \
+    -C build-dir="$build_dir" -C cmake.define.EGOTWIN_BUILD_TESTS=ON \
+    -C cmake.define.Python_EXECUTABLE="$dir/bin/python" "$root" || return 1
+  "$dir/bin/python" -c "import egotwin" || return 1
+  echo "python-envs: egotwin package installed in $((SECONDS - start)) s"
+}
+
 start=$SECONDS
 status=0
+package_env || { echo "python-envs: installing the egotwin package failed" >&2; status=1; }
 make_env lerobot 3.12 install_over_torch 0.6.1 "${lerobot_v30[@]}" || status=1
 make_env lerobot-v21 3.11 install_pinned "${lerobot_v21[@]}" || status=1
 echo "python-envs: done in $((SECONDS - start)) s"

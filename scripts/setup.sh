@@ -27,6 +27,8 @@ packages=(
   libcivetweb-dev curl python3-websockets
   # the replay and audit reference outputs the tests compare against are xz-compressed
   xz-utils
+  # the Python package (pip install .: nanobind and scikit-build-core come from PyPI)
+  python3-venv python3-dev
 )
 
 # Node.js runs hyparquet, the independent reader of our Parquet files in the

@@ -20,11 +20,13 @@ target_compile_definitions(egotwin_test_support PRIVATE
 
 add_executable(egotwin_tests
   twin/urdf_loader_test.cc
+  twin/urdf_writer_test.cc
   twin/robot_config_test.cc
   twin/kinematics_test.cc
   twin/kinematic_chain_test.cc
   twin/geometry_test.cc
   twin/bullet_world_test.cc
+  twin/hand_contact_test.cc
   twin/collision_audit_test.cc
   twin/self_collision_fcl_test.cc
   twin/embedded_models_test.cc
@@ -111,7 +113,13 @@ target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LI
   ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)
 set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(EGOTWIN_WITH_EGL)
-  target_sources(egotwin-bench PRIVATE bench/render_bench.cc bench/export_bench.cc)
+  target_sources(egotwin-bench PRIVATE bench/render_bench.cc bench/bare_gl.cc bench/export_bench.cc)
+  target_link_libraries(egotwin-bench PRIVATE OpenGL::OpenGL)
+  # MuJoCo's figures in the render bench come from the peers' venv (tests/bench/peers/).
+  set(EGOTWIN_PEERS_PYTHON "${PROJECT_BINARY_DIR}/venvs/peers/bin/python" CACHE FILEPATH
+    "Python of the peers' venv (tests/bench/peers/make_venv.sh)")
+  set_source_files_properties(bench/render_bench.cc bench/egotwin_bench.cc PROPERTIES COMPILE_DEFINITIONS
+    "EGOTWIN_PEERS_PYTHON_DEFAULT=\"${EGOTWIN_PEERS_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
 endif()
 
 # The house rules (docs/architecture.md): includes one way down the stack,
@@ -149,3 +157,12 @@ if(EGOTWIN_WITH_EGL)
   set_source_files_properties(bench/export_bench.cc PROPERTIES COMPILE_DEFINITIONS
     "EGOTWIN_LEROBOT_PYTHON=\"${EGOTWIN_LEROBOT_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
 endif()
+
+# The Python package's pytest suite (tests/python/test_package.py), in the venv
+# scripts/python-envs.sh installs the package into; skips, saying why, without it.
+set(EGOTWIN_PACKAGE_PYTHON "${PROJECT_BINARY_DIR}/venvs/egotwin/bin/python" CACHE FILEPATH
+  "Python of a venv with the egotwin package and pytest installed")
+add_test(NAME PythonPackage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_package_tests.py
+  ${EGOTWIN_PACKAGE_PYTHON} $<TARGET_FILE:egotwin> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package.py)
+set_tests_properties(PythonPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+  ENVIRONMENT "EGOTWIN_ASSETS=${EGOTWIN_SOURCE_ASSETS}")

@@ -19,7 +19,9 @@
 #include "replay/server/server.h"
 #include "replay/report/inspect.h"
 #include "replay/report/inspect_log.h"
+#include "replay/cli/cli_options.h"
 #include "replay/cli/dataset_merge_command.h"
+#include "replay/cli/model_commands.h"
 #include "replay/log/log_input.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
@@ -39,52 +41,9 @@ using egotwin::replay::RobotRequest;
 
 namespace {
 
-// A choice option (replay/commands/options.h): parsed and refused by the
-// same table as the server's jobs, its names listed in --help. Target is E
-// or std::optional<E>.
-template <typename E, typename Target>
-CLI::Option* addChoiceOption(CLI::App* cmd, const std::string& flag, Target& target, const std::string& help) {
-  return cmd
-      ->add_option_function<std::string>(
-          flag,
-          [&target, flag](const std::string& text) {
-            try {
-              target = egotwin::replay::parseChoice<E>(flag, text);
-            } catch (const egotwin::replay::OptionError& e) {
-              throw CLI::ValidationError(flag, e.reason());
-            }
-          },
-          help)
-      ->type_name("{" + egotwin::replay::choiceList<E>() + "}");
-}
-
-void addModelSourceOption(CLI::App* cmd, std::optional<egotwin::twin::ModelSource>& source) {
-  addChoiceOption<egotwin::twin::ModelSource>(
-      cmd, "--model-source", source,
-      "embedded (the models in assets/models, the default) or vendor (the vendor URDFs, found on the model path); "
-      "overrides the robot config's model_source");
-}
-
-void addModelOptions(CLI::App* cmd, RobotRequest& r) {
-  cmd->add_option("--model-path", r.model_path,
-                  "folder searched for package:// files (repeatable; after it EGOTWIN_MODEL_PATH, "
-                  "ROS_PACKAGE_PATH, and the folders beside the URDF)");
-  cmd->add_flag("--allow-missing-meshes", r.allow_missing_meshes,
-                "load links whose mesh files are missing without that geometry, with a warning");
-  addModelSourceOption(cmd, r.model_source);
-}
-
-struct InspectArgs {
-  RobotRequest robot;
-  bool json = false;
-};
-
-int runInspect(const InspectArgs& a) {
-  const auto model = egotwin::replay::loadRobot(a.robot);
-  const auto report = egotwin::replay::inspectReport(*model);
-  std::cout << (a.json ? report.dump(2) + "\n" : egotwin::replay::inspectText(report));
-  return 0;
-}
+using egotwin::cli::addChoiceOption;
+using egotwin::cli::addModelOptions;
+using egotwin::cli::addModelSourceOption;
 
 struct DemoArgs {
   std::string out = "egotwin-demo";
@@ -410,7 +369,6 @@ int runServe(const ServeArgs& a) {
 
 // Every subcommand's arguments, filled by parsing; `command` runs the one given.
 struct Invocation {
-  InspectArgs inspect;
   DemoArgs demo;
   MapArgs map;
   ReplayArgs replay;
@@ -424,23 +382,6 @@ struct Invocation {
   ServeArgs serve;
   std::function<int()> command;
 };
-
-void addInspectCommand(CLI::App& app, Invocation& inv) {
-  InspectArgs& inspect = inv.inspect;
-  auto* inspect_cmd = app.add_subcommand(
-      "inspect", "links, joints, DoF per group, cameras, mass, meshes and warnings of a robot");
-  auto* robot_opt = inspect_cmd->add_option("--robot", inspect.robot.robot,
-                                            "preset name (r1pro_tesollo, r1pro_inspire) or robot config file");
-  auto* urdf_opt = inspect_cmd->add_option("--urdf", inspect.robot.urdf, "a bare URDF file");
-  robot_opt->excludes(urdf_opt);
-  inspect_cmd->add_flag("--json", inspect.json, "print the report as JSON");
-  addModelOptions(inspect_cmd, inspect.robot);
-  inspect_cmd->callback([&inv] {
-    if (inv.inspect.robot.robot.empty() && inv.inspect.robot.urdf.empty())
-      throw CLI::RequiredError("--robot or --urdf");
-    inv.command = [&inv] { return runInspect(inv.inspect); };
-  });
-}
 
 void addDemoCommand(CLI::App& app, Invocation& inv) {
   DemoArgs& demo = inv.demo;
@@ -667,7 +608,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Invocation inv;
 
-  addInspectCommand(app, inv);
+  egotwin::cli::addInspectCommand(app, inv.command);
+  egotwin::cli::addFkCommand(app, inv.command);
   addDemoCommand(app, inv);
   addMapCommand(app, inv);
   addReplayCommand(app, inv);

@@ -151,6 +151,11 @@ TeleopLog LogSource::open(LogReadReport* report) const {
 }
 
 nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hooks) {
+  return runReplayCommand(a, hooks, {});
+}
+
+nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hooks,
+                                const std::function<void(const ReplayFrame&)>& on_frame) {
   checkOptions(a);
   const PreparedReplay p = prepareReplay(a, hooks);
   const auto& model = p.model;
@@ -159,9 +164,10 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
   ReplayReport report(replay, timeline, fs::path(a.log.log).filename().string());
   replay.run(timeline, [&](const ReplayFrame& f) {
     report.add(f);
+    if (on_frame) on_frame(f);
     step(hooks, "replay", f.index + 1, timeline.frameCount());
   });
-  report.write(a.out);
+  if (!a.out.empty()) report.write(a.out);
   const auto summary = report.summary();
   std::ostream& out = textOut(hooks);
   out << "replayed " << summary["frames"] << " frames (" << summary["duration_s"].get<double>() << " s) of "
@@ -172,7 +178,7 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
         << " arm frames, hand mapped on " << s["hand_frames"] << " frames, clamped on " << s["hand_clamped_frames"]
         << "\n";
   }
-  out << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
+  if (!a.out.empty()) out << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
   return summary;
 }
 

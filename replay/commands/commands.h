@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "replay/commands/options.h"
+#include "replay/pipeline/replay_engine.h"
 #include "replay/pipeline/robot_loading.h"
 #include "replay/log/log_io.h"
 #include "replay/log/teleop_log.h"
@@ -122,6 +123,10 @@ void checkOptions(const ExportCommand& c);
 // (summary.json's or report.json's content). Render and export throw
 // std::runtime_error in a build without EGL.
 nlohmann::json runReplayCommand(const ReplayCommand& c, const CommandHooks& hooks = {});
+// The same, each frame also to on_frame as it is made (the Python
+// package); with c.out empty no files are written.
+nlohmann::json runReplayCommand(const ReplayCommand& c, const CommandHooks& hooks,
+                                const std::function<void(const ReplayFrame&)>& on_frame);
 nlohmann::json runAuditCommand(const AuditCommand& c, const CommandHooks& hooks = {});
 nlohmann::json runRenderCommand(const RenderCommand& c, const CommandHooks& hooks = {});
 nlohmann::json runExportCommand(const ExportCommand& c, const CommandHooks& hooks = {});

@@ -8,6 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "twin/bullet_world.h"
+#include "twin/collision_audit.h"
+
 namespace egotwin::replay {
 
 using nlohmann::json;
@@ -134,6 +137,17 @@ std::string inspectText(const json& r) {
   out << "  sources: " << r["sources"].size() << " files\n";
   for (const auto& w : r["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
   return out.str();
+}
+
+json collisionPairsReport(std::shared_ptr<const twin::RobotModel> model) {
+  const twin::RobotModel& m = *model;
+  json self = json::array();
+  for (const auto& [a, b] : twin::handSelfContactPairs(m)) self.push_back({m.link_name[a], m.link_name[b]});
+  json audited = json::array();
+  const twin::CollisionAudit audit(model);
+  for (const twin::AuditPair& p : audit.pairs())
+    audited.push_back({{"a", m.link_name[p.link_a]}, {"b", m.link_name[p.link_b]}, {"kind", twin::toString(p.kind)}});
+  return {{"self_contact_pairs", self}, {"audit_pairs", audited}, {"allowed_pairs", audit.allowedCount()}};
 }
 
 }  // namespace egotwin::replay

@@ -3,8 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -81,6 +84,44 @@ json benchTwin() {
   return out;
 }
 
+// The peers (PyBullet, MuJoCo, Pinocchio, coal, CoACD, dex-retargeting)
+// beside our figures, measured in one run by tests/bench/peers/run_peers.py
+// in the peers' own venv (made first by make_venv.sh from its pinned
+// requirements.txt, kept while they are unchanged). Our figures there come
+// from this program's other benchmarks, run by the script in the same run.
+json benchPeers() {
+  const std::string peers = std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/peers";
+  const char* env = std::getenv("EGOTWIN_PEERS_PYTHON");
+  const std::string python = env ? env : EGOTWIN_PEERS_PYTHON_DEFAULT;
+  const std::string venv = std::filesystem::path(python).parent_path().parent_path().string();
+  std::string output;
+  if (egotwin::test::run("bash " + egotwin::test::shellQuote(peers + "/make_venv.sh") + " " +
+                             egotwin::test::shellQuote(venv) + " >&2",
+                         output) != 0)
+    return {{"error", "could not make the peers' venv at " + venv}};
+  char self[4096] = {};
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  const std::string bench = n > 0 ? std::string(self, n) : "egotwin-bench";
+  std::string command = egotwin::test::shellQuote(python) + " " + egotwin::test::shellQuote(peers + "/run_peers.py") +
+                        " --json --egotwin " + egotwin::test::shellQuote(egotwin::test::egotwinBinary()) +
+                        " --bench " + egotwin::test::shellQuote(bench) + " --assets " +
+                        egotwin::test::shellQuote(egotwin::test::assetsDir());
+  if (!egotwin::test::vendorModels().empty())
+    command += " --vendor " + egotwin::test::shellQuote(egotwin::test::vendorModels());
+  if (std::getenv("EGOTWIN_BENCH_QUICK")) command += " --quick";
+  // The script's progress lines on our stderr, its JSON alone on the pipe.
+  const int status = egotwin::test::run("( " + command + " 2>&3 ) 3>&2", output);
+  try {
+    json out = json::parse(output.substr(output.find('{')));
+    out.erase("bench");
+    out.erase("machine");
+    if (status != 0) out["exit_status"] = status;
+    return out;
+  } catch (const std::exception&) {
+    return {{"error", "run_peers.py failed (" + std::to_string(status) + "): " + output.substr(0, 4000)}};
+  }
+}
+
 }  // namespace egotwin::bench
 
 int main(int argc, char** argv) {
@@ -91,6 +132,7 @@ int main(int argc, char** argv) {
       {"replay", egotwin::bench::benchReplay},
       {"audit", egotwin::bench::benchAudit},
       {"stream", egotwin::bench::benchStream},
+      {"peers", egotwin::bench::benchPeers},
 #if EGOTWIN_HAVE_EGL
       {"render", egotwin::bench::benchRender},
       {"export", egotwin::bench::benchExport},

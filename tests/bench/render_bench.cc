@@ -10,13 +10,23 @@
 // 363k triangles) from zed_link (an optical frame), ego at 640x480 and
 // 1280x720, full meshes and meshoptimizer levels of detail (lod_<ratio>).
 // `vendor_tesollo.`: the vendor preset r1pro_tesollo (R1 Pro + DG-5F meshes),
-// ego plus both wrists per frame, full and at lod 0.1. Reference point:
-// MuJoCo 2.2.2 renders the vendor R1 Pro at 16 fps at 640x480 with llvmpipe
-// on a 2-vCPU machine (issue 6).
+// ego plus both wrists per frame, full and at lod 0.1.
+// From the same run, on the vendor R1 Pro's full.ego_640x480 scene and
+// camera: `vendor_r1pro.bare_gl` (the same triangles, one flat shader:
+// bare_gl.h), `vendor_r1pro.ours.fps`, `ratio_vs_bare_gl` (ours / bare GL)
+// and `vendor_r1pro.mujoco` (MuJoCo's offscreen EGL renderer, through
+// tests/bench/peers/render_peers.py in the peers' venv; an error string
+// where that venv is absent).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <random>
 
 #include "render/renderer.h"
+#include "tests/bench/bare_gl.h"
 #include "tests/bench/bench_support.h"
 #include "tests/support/test_support.h"
 
@@ -46,6 +56,32 @@ struct View {
 
 // Renders the views each frame for kFrames frames (after one warm-up frame,
 // which uploads the meshes) while the right arm sweeps.
+// MuJoCo rendering the same URDF from the same camera, in the peers' venv
+// (EGOTWIN_PEERS_PYTHON, default BUILD/venvs/peers/bin/python).
+json mujocoRender(const twin::RobotModel& model, const twin::CameraDesc& camera, const Eigen::Isometry3d& X_WC) {
+  const char* env = std::getenv("EGOTWIN_PEERS_PYTHON");
+  const std::string python = env ? env : EGOTWIN_PEERS_PYTHON_DEFAULT;
+  if (!std::ifstream(python)) return {{"error", "no peers venv at " + python + " (tests/bench/peers/make_venv.sh)"}};
+  const std::string view =
+      (std::filesystem::temp_directory_path() / ("egotwin-mujoco-view-" + std::to_string(::getpid()) + ".json")).string();
+  json v = {{"urdf", model.sources.empty() ? "" : model.sources.front()},
+            {"width", camera.width}, {"height", camera.height},
+            {"fx", camera.fx}, {"fy", camera.fy}, {"cx", camera.cx}, {"cy", camera.cy},
+            {"frames", kFrames}};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v["X_WC"].push_back(X_WC.matrix()(r, c));
+  std::ofstream(view) << v.dump();
+  std::string output;
+  const int status = test::run(test::shellQuote(python) + " " + test::shellQuote(std::string(EGOTWIN_BENCH_SOURCE_DIR) +
+                                   "/peers/render_peers.py") + " --view " + test::shellQuote(view) + " 2>&1", output);
+  std::remove(view.c_str());
+  try {
+    if (status == 0) return json::parse(output.substr(output.find('{')));
+  } catch (const std::exception&) {
+  }
+  return {{"error", "render_peers.py failed (" + std::to_string(status) + "): " + output.substr(0, 2000)}};
+}
+
 json measure(const render::EglContext& context, const twin::RobotModel& model, const std::vector<View>& views,
              const render::RendererOptions& options) {
   render::Renderer renderer(context, options);
@@ -131,7 +167,19 @@ json benchRender() {
     out["vendor_r1pro"][key]["ego_640x480"] = measure(context, *vendor, {zed}, options);
     out["vendor_r1pro"][key]["ego_1280x720"] = measure(context, *vendor, {zed_hd}, options);
   }
-  out["vendor_r1pro"]["mujoco_2_2_2_fps_reference"] = 16;
+  // The same model, camera pose and resolution as full.ego_640x480, drawn
+  // by the bare-GL floor (bare_gl.h) and by MuJoCo (the peers bench), in this run.
+  {
+    twin::KinematicsData data(*vendor);
+    forwardKinematics(*vendor, vendor->neutralConfiguration(), data);
+    const Eigen::Isometry3d X_WC = data.X_WL[zed.link];
+    const BareGlFigures bare = bareGl(context, *vendor, zed.camera, X_WC, kFrames);
+    const double ours = out["vendor_r1pro"]["full"]["ego_640x480"]["fps"];
+    out["vendor_r1pro"]["bare_gl"] = {{"fps", bare.fps}, {"triangles", bare.triangles}};
+    out["vendor_r1pro"]["ours"] = {{"fps", ours}, {"passes", "color, depth, segmentation"}};
+    out["ratio_vs_bare_gl"] = ours / bare.fps;
+    out["vendor_r1pro"]["mujoco"] = mujocoRender(*vendor, zed.camera, X_WC);
+  }
   const auto tesollo = test::preset("r1pro_tesollo", twin::ModelSource::kVendor);
   View vego = modelCamera(*tesollo, "ego"), vleft = modelCamera(*tesollo, "left_wrist"),
        vright = modelCamera(*tesollo, "right_wrist");

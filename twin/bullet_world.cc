@@ -103,6 +103,20 @@ Body bodyOf(const Inertial& in) {
   return b;
 }
 
+// The dynamics world, with collision detection switched off where nothing
+// in it can collide (hand contact on the drive, or none): the robot meets
+// no scene here, so the links' bounds and the broadphase would be work for
+// no contact. The colliders stay (Bullet's islands and constraints hang on
+// them).
+class RobotDynamicsWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  bool detect_collisions = true;
+  void performDiscreteCollisionDetection() override {
+    if (detect_collisions) btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
+  }
+};
+
 }  // namespace
 
 struct World::Impl {
@@ -111,7 +125,7 @@ struct World::Impl {
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  RobotDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btMultiBody* body = nullptr;
   std::vector<Body> bodies;                // per link
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;     // per coordinate, null for followers or without motor rows
@@ -339,6 +353,7 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
   w.body->setLinearDamping(0);
   w.body->setAngularDamping(0);
   w.body->setHasSelfCollision(bulletHandContact());
+  w.world.detect_collisions = bulletHandContact();
   if (options_.hand_self_contact && !bulletHandContact())
     w.hand_contact = std::make_unique<HandContact>(model_);
   if (bulletHandContact()) {

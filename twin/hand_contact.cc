@@ -39,6 +39,7 @@ int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& 
   last_contacts_ = 0;
   if (k == 0 || n == 0) return 0;
   A_.setZero(k, n);
+  if (static_cast<int>(nonzero_.size()) < k) nonzero_.resize(k);
   b_.resize(k);
   row_norm_.resize(k);
   for (int i = 0; i < k; ++i) {
@@ -49,18 +50,23 @@ int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& 
     if (length < 1e-12 || std::abs(d.distance) < 1e-12) {
       row_norm_[i] = 0;
       b_[i] = 0;
+      nonzero_[i].clear();
       continue;
     }
     normal *= (d.distance > 0 ? 1.0 : -1.0) / length;
     linkJacobian(m, data, d.link_a, data.X_WL[d.link_a].inverse() * d.p_a, J_a_);
     linkJacobian(m, data, d.link_b, data.X_WL[d.link_b].inverse() * d.p_b, J_b_);
-    const Eigen::RowVectorXd row = normal.transpose() * (J_b_.topRows<3>() - J_a_.topRows<3>());
+    row_.noalias() = normal.transpose() * (J_b_.topRows<3>() - J_a_.topRows<3>());
     for (int c = 0; c < m.nq; ++c) {
       const int var = variable_of_[c];
-      if (var < 0) continue;
+      if (var < 0 || row_[c] == 0) continue;
       // A follower moves multiplier times its leader: its column folds in.
-      A_(i, var) += m.isMimic(c) ? m.q_mimic_multiplier[c] * row[c] : row[c];
+      A_(i, var) += m.isMimic(c) ? m.q_mimic_multiplier[c] * row_[c] : row_[c];
     }
+    // A row touches the two links' fingers only: its nonzeros, for the sweeps.
+    nonzero_[i].clear();
+    for (int j = 0; j < n; ++j)
+      if (A_(i, j) != 0) nonzero_[i].push_back(j);
     row_norm_[i] = A_.row(i).squaredNorm();
     b_[i] = d.distance >= 0 ? -d.distance / h : -options_.erp * d.distance / h;
   }
@@ -70,12 +76,13 @@ int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& 
     double change = 0;
     for (int i = 0; i < k; ++i) {
       if (row_norm_[i] < 1e-18) continue;
-      const double r = A_.row(i).dot(x_) - b_[i];
+      double r = -b_[i];
+      for (int j : nonzero_[i]) r += A_(i, j) * x_[j];
       const double next = std::max(0.0, lambda_[i] - r / row_norm_[i]);
       const double step = next - lambda_[i];
       if (step == 0) continue;
       lambda_[i] = next;
-      x_ += step * A_.row(i).transpose();
+      for (int j : nonzero_[i]) x_[j] += step * A_(i, j);
       change = std::max(change, std::abs(step) * std::sqrt(row_norm_[i]));
     }
     if (change < options_.tolerance) break;

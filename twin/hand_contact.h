@@ -38,7 +38,7 @@ struct HandContactOptions {
   double margin = 0.002;    // m: pairs closer than this take part
   double erp = 0.2;         // share of an overlap removed per step
   int iterations = 30;      // Gauss-Seidel sweeps over the contacts, at most
-  double tolerance = 1e-9;  // m/s: a sweep that changes no velocity by more stops early
+  double tolerance = 1e-7;  // m/s: a sweep that changes no contact's velocity by more stops early
 };
 
 class HandContact {
@@ -65,6 +65,8 @@ class HandContact {
   std::vector<int> variable_of_;  // per coordinate: its (or its leader's) variable, -1 outside the hands
   std::vector<LinkPairDistance> close_;
   Eigen::MatrixXd A_;          // contacts x variables
+  std::vector<std::vector<int>> nonzero_;  // per contact row, its nonzero variables
+  Eigen::RowVectorXd row_;     // scratch: a row over every coordinate
   Eigen::VectorXd b_, lambda_, x_, row_norm_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J_a_, J_b_;
   int last_contacts_ = 0;

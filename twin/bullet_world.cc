@@ -287,6 +287,24 @@ struct World::Impl {
     }
   }
 
+  // The default drive's step: Bullet's articulated-body algorithm and
+  // integrator on the multibody alone (what btMultiBodyDynamicsWorld does
+  // for it when it has no constraint rows and nothing to collide), without
+  // the world's islands, solver setup and collider updates.
+  bool direct = false;
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  void stepBody(double h, double gravity_z) {
+    if (gravity_z != 0)
+      for (int j = 0; j < body->getNumLinks(); ++j)
+        body->addLinkForce(j, btVector3(0, 0, gravity_z * body->getLinkMass(j)));
+    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(h, scratch_r, scratch_v, scratch_m, false, false, false);
+    body->processDeltaVeeMultiDof2();
+    body->stepPositionsMultiDof(h);
+    body->clearForcesAndTorques();
+  }
+
   void updateTransforms() {
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_m;
@@ -354,6 +372,7 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
   w.body->setAngularDamping(0);
   w.body->setHasSelfCollision(bulletHandContact());
   w.world.detect_collisions = bulletHandContact();
+  w.direct = !options_.motor_rows && !bulletHandContact();
   if (options_.hand_self_contact && !bulletHandContact())
     w.hand_contact = std::make_unique<HandContact>(model_);
   if (bulletHandContact()) {
@@ -389,6 +408,7 @@ World::World(std::shared_ptr<const RobotModel> model, WorldOptions options)
     w.q_link[c] = b;
     w.effort[c] = m.joint_effort[j] > 0 ? m.joint_effort[j] : options_.default_effort;
     w.speed[c] = m.joint_velocity[j] > 0 ? m.joint_velocity[j] : options_.default_velocity;
+    if (w.direct) continue;  // limits and gears are the drive's (driveJoints)
     if (options_.limit_rows && m.joint_type[j] != JointType::kContinuous) {
       w.constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
           w.body, b, m.q_lower[c], m.q_upper[c]));
@@ -463,7 +483,8 @@ void World::step() {
   const double h = 1.0 / options_.physics_hz;
   if (!options_.motor_rows) driveJoints();
   else if (options_.gravity && options_.gravity_compensation) compensateGravity();
-  impl_->world.stepSimulation(h, 0, h);
+  if (impl_->direct) impl_->stepBody(h, options_.gravity ? -9.81 : 0);
+  else impl_->world.stepSimulation(h, 0, h);
   impl_->enforceLimits(*model_);
   time_ += h;
 }
@@ -498,6 +519,12 @@ void World::driveJoints() {
   if (w.hand_contact && w.hand_contact->project(w.kinematics, h, v) > 0)
     for (int c = 0; c < m.nq; ++c)
       if (!m.isMimic(c)) v[c] = std::clamp(v[c], -w.speed[c], w.speed[c]);
+  // Without Bullet's limit rows (the direct step), a joint's stop is a bound
+  // on the velocity it is driven to: none passes its stop within the step.
+  if (w.direct && options_.limit_rows)
+    for (int c = 0; c < m.nq; ++c)
+      if (!m.isMimic(c) && m.joint_type[m.q_joint[c]] != JointType::kContinuous)
+        v[c] = std::clamp(v[c], (m.q_lower[c] - w.q[c]) / h, (m.q_upper[c] - w.q[c]) / h);
   for (int c = 0; c < m.nq; ++c) {
     if (!m.isMimic(c)) continue;
     const int l = m.q_mimic_leader[c];

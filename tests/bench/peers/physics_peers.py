@@ -11,8 +11,14 @@ What is measured, per log (the logs egotwin-bench replay covers, the first
   the achieved joint values are read back, as egotwin's replay does;
 - tracking_error: achieved - target (rad), rms and max per group (arms and
   hands) and `rms_rad` over all of them, so a reader sees that every engine
-  did the same job; `contacts_per_frame` and, for PyBullet,
+  did the same job; `contacts_per_frame` (PyBullet: contact points, several
+  per touching pair; MuJoCo: contacts, one per touching primitive pair) and,
   `contact_pairs_outside_filter` (0 when the pair filter held).
+
+ours and MuJoCo run twice, alternating (once with --quick), and each log
+keeps its best pass (`realtime_factor_runs` lists them all): the machine is
+shared, and a pass's figure moves by up to 2x with the load beside it.
+PyBullet, over a minute a pass and far behind, runs once.
 
 The setup, the same for all where the engines allow it:
 
@@ -75,6 +81,7 @@ LOGS = ("synthetic_hand_exercise", "synthetic_tomato_sorting", "synthetic_boxing
 OURS_VARIANTS = ("default", "bullet_self_contact", "motor_rows")
 SECONDS = 4.0
 QUICK_SECONDS = 1.0
+REPEATS = 2  # passes of ours and MuJoCo (1 with --quick)
 
 # egotwin's WorldOptions (twin/bullet_world.h) and Bullet constants
 # (twin/bullet_world.cc).
@@ -386,7 +393,9 @@ def replay_mujoco(mujoco, robot: ps.Robot, traj: ps.Trajectory, servo: tuple[flo
         data.qpos[a] = v
         data.ctrl[q] = v
     mujoco.mj_forward(model, data)
-    achieved, contacts = [], 0
+    achieved, contacts, outside = [], 0, set()
+    allowed = {frozenset(p) for p in robot.self_contact_pairs}
+    body_name = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(model.nbody)]
     ctrl, qpos = data.ctrl, data.qpos
     wall = 0.0
     for row in traj.target:
@@ -397,9 +406,14 @@ def replay_mujoco(mujoco, robot: ps.Robot, traj: ps.Trajectory, servo: tuple[flo
         achieved.append([float(qpos[a]) for a in mr.qadr])
         wall += time.perf_counter() - start
         contacts += data.ncon
+        for c in data.contact[:data.ncon]:
+            pair = frozenset((body_name[model.geom_bodyid[c.geom1]], body_name[model.geom_bodyid[c.geom2]]))
+            if pair not in allowed:
+                outside.add(pair)
     return {"realtime_factor": traj.seconds / wall, "log_s": traj.seconds, "wall_s": wall,
             "tracking_error": ps.tracking(traj, achieved, robot.groups),
-            "contacts_per_frame": contacts / len(traj.target), "excluded_body_pairs": mr.excludes}
+            "contacts_per_frame": contacts / len(traj.target), "contact_pairs_outside_filter": len(outside),
+            "excluded_body_pairs": mr.excludes}
 
 
 def mujoco_variant(mujoco, case: Case, servo: tuple[float, str]) -> dict:
@@ -449,28 +463,69 @@ def run_ours(ctx: dict, case: Case) -> dict:
 
 
 def ratios(ours: dict, peer: dict) -> dict:
-    """ours / peer realtime factor per log, and of the aggregates (the minimum
-    over the logs both have)."""
+    """ours / peer realtime factor per log; of the aggregates (the minimum
+    over the logs both have: each engine's slowest log, which need not be
+    the same log); and over the per-log ratios, the worst and the geometric mean."""
     common = [log for log in peer["per_log"] if log in ours["per_log"]]
     out = {log: ps.ratio(ours["per_log"][log]["realtime_factor"], peer["per_log"][log]["realtime_factor"])
            for log in common}
+    per_log = [r for r in out.values() if r is not None]
     if common:
         out["realtime_factor"] = ps.ratio(min(ours["per_log"][log]["realtime_factor"] for log in common),
                                           min(peer["per_log"][log]["realtime_factor"] for log in common))
+    if per_log:
+        out["worst_log"] = min(per_log)
+        out["geomean_over_logs"] = math.exp(sum(math.log(r) for r in per_log) / len(per_log))
     return out
 
 
+def best_of(runs: list[dict]) -> dict:
+    """Repeated passes of one engine merged: per log the pass with the highest
+    realtime factor (its figures, and every pass's realtime factor in
+    `realtime_factor_runs`), the aggregate recomputed; nested variants alike."""
+    out = dict(runs[-1])
+    per_log = {}
+    for log in runs[0]["per_log"]:
+        entries = [r["per_log"][log] for r in runs if log in r.get("per_log", {})]
+        best = max(entries, key=lambda e: e["realtime_factor"])
+        per_log[log] = dict(best, realtime_factor_runs=[e["realtime_factor"] for e in entries])
+    out["per_log"] = per_log
+    out["realtime_factor"] = min(e["realtime_factor"] for e in per_log.values())
+    out["repeats"] = len(runs)
+    for key, value in runs[0].items():
+        if isinstance(value, dict) and "per_log" in value:
+            out[key] = best_of([r[key] for r in runs if key in r])
+    return out
+
+
+def attempt(fn) -> dict:
+    """fn(), or its error as a string: one engine's failure is a figure, not the run's end."""
+    try:
+        return fn()
+    except Exception as e:
+        return {"error": f"{type(e).__name__}: {e}"}
+
+
 def run(ctx: dict) -> dict:
-    """Every physics peer and ours; an engine that fails leaves an error string."""
+    """Every physics peer and ours. The machine is shared, so MuJoCo and ours
+    (each well under a minute a pass) run REPEATS passes, alternating, and
+    keep each log's best; PyBullet (over a minute a pass, far behind) one."""
     case = load_case(ctx)
+    repeats = 1 if ctx["quick"] else REPEATS
     out: dict = {"robot": ps.ROBOT, "logs": list(LOGS), "seconds_per_log": case.trajectories[0].seconds,
-                 "physics_hz": PHYSICS_HZ, "aggregate": "realtime_factor = the minimum over the logs"}
-    for name, fn in (("pybullet", lambda: run_pybullet(case, ctx["quick"])), ("mujoco", lambda: run_mujoco(case)),
-                     ("ours", lambda: run_ours(ctx, case))):
-        try:
-            out[name] = fn()
-        except Exception as e:  # one engine's failure is a figure, not the run's end
-            out[name] = {"error": f"{type(e).__name__}: {e}"}
+                 "physics_hz": PHYSICS_HZ, "repeats": {"ours": repeats, "mujoco": repeats, "pybullet": 1},
+                 "aggregate": "realtime_factor = the minimum over the logs of each log's best pass"}
+    out["pybullet"] = attempt(lambda: run_pybullet(case, ctx["quick"]))
+    passes: dict[str, list[dict]] = {"mujoco": [], "ours": []}
+    for _ in range(repeats):
+        passes["mujoco"].append(attempt(lambda: run_mujoco(case)))
+        passes["ours"].append(attempt(lambda: run_ours(ctx, case)))
+    for name, runs in passes.items():
+        good = [r for r in runs if "error" not in r]
+        out[name] = best_of(good) if good else runs[-1]
+    if ctx["quick"]:
+        out["note"] = (f"quick: the peers replay the first {QUICK_SECONDS:g} s of each log, egotwin-bench replay "
+                       f"always {SECONDS:g} s: the ratios are indicative only")
     if "error" not in out["ours"]:
         out["ratios"] = {peer: ratios(out["ours"], out[peer]) for peer in ("pybullet", "mujoco")
                          if "error" not in out[peer]}

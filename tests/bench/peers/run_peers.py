@@ -11,7 +11,8 @@ share the cores): physics (PyBullet, MuJoCo: physics_peers.py), fk
 missing is reported as skipped; a part that fails records its error and the
 run goes on. `ours_ahead` answers the issue's two claims, ours ahead of every
 peer on physics (realtime factor) and rendering (frames/s), from the ratios
-ours / peer measured in this run.
+ours / peer measured in this run: physics on each engine's slowest log
+(`physics`) and log by log (`physics_per_log`, the worst log's ratio).
 """
 
 from __future__ import annotations
@@ -74,6 +75,9 @@ CLAIMS = {
     "physics": {"figure": "realtime_factor (the minimum over the logs)",
                 "peers": {"pybullet": ("pybullet", "realtime_factor"), "mujoco": ("mujoco", "realtime_factor"),
                           "mujoco_default_integrator": ("mujoco", "default_integrator", "realtime_factor")}},
+    "physics_per_log": {"part": "physics", "figure": "realtime_factor, the worst of the per-log ratios",
+                        "peers": {"pybullet": ("pybullet", "worst_log"), "mujoco": ("mujoco", "worst_log"),
+                                  "mujoco_default_integrator": ("mujoco", "default_integrator", "worst_log")}},
     "render": {"figure": "fps (vendor R1 Pro from zed_link)",
                "peers": {"mujoco_640x480": ("ego_640x480",), "mujoco_1280x720": ("ego_1280x720",)}},
 }
@@ -92,10 +96,11 @@ def ours_ahead(result: dict) -> dict:
     """The issue's claims, from this run's ratios: physics realtime factor and
     rendering frames/s, ours / each peer (> 1: ours ahead)."""
     out = {}
-    for part, claim in CLAIMS.items():
+    for key, claim in CLAIMS.items():
+        part = claim.get("part", key)
         ratios = {name: dig(result.get(part, {}), ("ratios", *path)) for name, path in claim["peers"].items()}
         ratios = {name: r for name, r in ratios.items() if isinstance(r, (int, float))}
-        out[part] = {"figure": claim["figure"], "ours_over_peer": ratios,
+        out[key] = {"figure": claim["figure"], "ours_over_peer": ratios,
                      "ahead_of_every_peer": bool(ratios) and all(r > 1 for r in ratios.values())}
     return out
 

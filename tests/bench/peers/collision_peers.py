@@ -424,23 +424,24 @@ def read_egotwin_cache(path: Path) -> tuple[list[md.Hull], list[float], float]:
 
 def match_cache(entries: dict[Path, tuple], mesh: md.Mesh) -> tuple | None:
     """The cache entry made from this mesh: of the entries whose pieces span
-    the mesh's bounds (to 0.1 mm), the one with the largest share of hull
-    vertices within 20 um of the mesh's own vertices (the rest are cut points;
-    egotwin's hull points sit a few um off the file's)."""
+    the mesh's bounds (to 0.1 mm), the only one, else the one with the
+    largest share of hull vertices within 20 um of the mesh's own vertices
+    (the rest are cut points; egotwin's hull points sit a few um off the
+    file's) where that share is 30 % or more or larger than any other's
+    (equal shares of 30 % or more: meshes of one shape, either entry)."""
     from scipy.spatial import cKDTree
 
     lo, hi = mesh.vertices.min(0), mesh.vertices.max(0)
-    tree = None
-    best, best_share = None, 0.0
+    tree = cKDTree(mesh.vertices)
+    scored = []
     for entry in entries.values():
         pts = np.vstack([h.vertices for h in entry[0]])
-        if max(np.abs(pts.min(0) - lo).max(), np.abs(pts.max(0) - hi).max()) > 1e-4:
-            continue
-        tree = tree or cKDTree(mesh.vertices)
-        share = float(np.mean(tree.query(pts)[0] <= 2e-5))
-        if share > best_share:
-            best, best_share = entry, share
-    return best if best_share >= 0.3 else None
+        if max(np.abs(pts.min(0) - lo).max(), np.abs(pts.max(0) - hi).max()) <= 1e-4:
+            scored.append((float(np.mean(tree.query(pts)[0] <= 2e-5)), entry))
+    scored.sort(key=lambda se: -se[0])
+    if len(scored) == 1 or (scored and (scored[0][0] >= 0.3 or scored[0][0] > scored[1][0])):
+        return scored[0][1]
+    return None
 
 
 def distinct_meshes(folder: Path, prefix: str) -> list[Path]:
@@ -593,6 +594,12 @@ def ours_and_fcl(ctx: dict) -> tuple[dict, dict]:
     return ours, fcl
 
 
+HOOKS = {
+    "audit_timing": ("egotwin audit: the time CollisionAudit::check takes per frame in report.json (or "
+                     "egotwin-bench audit --poses trajectory.csv), so ours is timed on the peers' stream"),
+    "decomposition": ("egotwin decompose MESH --json: pieces (vertices, faces), seconds and deviation for one "
+                      "mesh, instead of reading the decomposition cache's binary entries"),
+}
 STREAM_NOTE = ("ours/fcl: egotwin-bench audit's own stream (embedded: 30 s of random glove and arm waypoints; "
                "vendor: random right-hand poses); coal: the bundled logs' targets. Ratios across the two "
                "streams until egotwin times its audit on given poses")
@@ -625,7 +632,7 @@ def run(ctx: dict) -> dict:
             "query": "collide(), contacts on, 1 contact, security margin 0; pair by pair or dynamic AABB tree",
             "frames_per_s": emb["frames_per_s"], "agreement_jaccard": emb["agreement"]["jaccard"],
             "ours_over_coal_frames_per_s": ps.ratio(ours.get("frames_per_s"), emb["frames_per_s"]),
-            "stream_note": STREAM_NOTE, "embedded": emb}
+            "stream_note": STREAM_NOTE, "hooks_wanted": HOOKS, "embedded": emb}
     out: dict = {"ours": ours, "fcl": fcl, "coal": coal, "ratios": {
         "note": "ours / peer frames per second (> 1: ours ahead); " + STREAM_NOTE,
         "coal_frames_per_s": coal["ours_over_coal_frames_per_s"],

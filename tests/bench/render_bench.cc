@@ -7,11 +7,12 @@
 // `right_wrist` (the 160-degree fisheye, 640x480), and `ours`: ego at
 // 640x480 plus both wrist views per frame (fps, triangles per frame).
 // `vendor_r1pro.`: the vendor R1 Pro (r1pro_placeholder_base.urdf, about
-// 363k triangles) from zed_link (an optical frame), ego at 640x480 and
-// 1280x720, full meshes and meshoptimizer levels of detail (lod_<ratio>).
+// 363k triangles) from a camera in front of it (frontView) with the ego
+// intrinsics at 640x480 and 1280x720, full meshes and meshoptimizer levels
+// of detail (lod_<ratio>).
 // `vendor_tesollo.`: the vendor preset r1pro_tesollo (R1 Pro + DG-5F meshes),
 // ego plus both wrists per frame, full and at lod 0.1.
-// From the same run, on the vendor R1 Pro's full.ego_640x480 scene and
+// From the same run, on the vendor R1 Pro's full.front_640x480 scene and
 // camera: `vendor_r1pro.bare_gl` (the same triangles, one flat shader:
 // bare_gl.h), `vendor_r1pro.ours.fps`, `ratio_vs_bare_gl` (ours / bare GL)
 // and `vendor_r1pro.mujoco` (MuJoCo's offscreen EGL renderer, through
@@ -19,6 +20,7 @@
 // where that venv is absent).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,9 +52,24 @@ twin::CameraDesc scaled(twin::CameraDesc c, int width, int height, double scale)
 struct View {
   twin::CameraDesc camera;
   int frame = -1;  // model frame of the camera; -1: use link
-  int link = -1;
+  int link = -1;   // -1 with frame -1: the fixed pose X_WC
   int model_camera = -1;  // index into model.cameras: its housing is hidden from it
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
 };
+
+// A camera 1.8 m in front of the robot (its +x), 1.1 m up, looking back at
+// it and a little down, in optical axes (x right, y down, z forward): the
+// whole R1 Pro in view. (zed_link, the head camera's own frame, sits inside
+// the vendor head mesh, which hides the rest of the robot from it.)
+Eigen::Isometry3d frontView() {
+  const Eigen::Vector3d eye(1.8, 0, 1.1), target(0, 0, 0.8);
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() << x, z.cross(x), z;
+  X.translation() = eye;
+  return X;
+}
 
 // Renders the views each frame for kFrames frames (after one warm-up frame,
 // which uploads the meshes) while the right arm sweeps.
@@ -98,7 +115,7 @@ json measure(const render::EglContext& context, const twin::RobotModel& model, c
     render::updateRobotPoses(scene, data);
     triangles = 0;
     for (const View& v : views) {
-      const Eigen::Isometry3d X_WC = v.frame >= 0 ? data.X_WF[v.frame] : data.X_WL[v.link];
+      const Eigen::Isometry3d X_WC = v.frame >= 0 ? data.X_WF[v.frame] : v.link >= 0 ? data.X_WL[v.link] : v.X_WC;
       if (v.model_camera >= 0) render::setCameraHousingVisible(scene, model, v.model_camera, false);
       renderer.render(scene, v.camera, X_WC);
       if (v.model_camera >= 0) render::setCameraHousingVisible(scene, model, v.model_camera, true);
@@ -157,28 +174,34 @@ json benchRender() {
     for (const auto& g : visuals)
       if (g.mesh) triangles += g.mesh->triangleCount();
   out["vendor_r1pro"]["model_triangles"] = triangles;
-  View zed{ego_vga.camera, -1, vendor->linkIndex("zed_link")};
-  View zed_hd{ego.camera, -1, vendor->linkIndex("zed_link")};
+  const View front{ego_vga.camera, -1, -1, -1, frontView()};
+  const View front_hd{ego.camera, -1, -1, -1, frontView()};
   for (double ratio : {1.0, 0.25, 0.1}) {
     render::RendererOptions options;
     options.lod_ratio = ratio;
     options.lod_max_error = 0.02;
     const std::string key = ratio == 1 ? "full" : "lod_" + std::to_string(ratio).substr(0, 4);
-    out["vendor_r1pro"][key]["ego_640x480"] = measure(context, *vendor, {zed}, options);
-    out["vendor_r1pro"][key]["ego_1280x720"] = measure(context, *vendor, {zed_hd}, options);
+    out["vendor_r1pro"][key]["front_640x480"] = measure(context, *vendor, {front}, options);
+    out["vendor_r1pro"][key]["front_1280x720"] = measure(context, *vendor, {front_hd}, options);
   }
-  // The same model, camera pose and resolution as full.ego_640x480, drawn
+  // The same model, camera pose and resolution as full.front_640x480, drawn
   // by the bare-GL floor (bare_gl.h) and by MuJoCo (the peers bench), in this run.
   {
+    const BareGlFigures bare = bareGl(context, *vendor, front.camera, front.X_WC, kFrames);
+    const double ours = out["vendor_r1pro"]["full"]["front_640x480"]["fps"];
+    out["vendor_r1pro"]["bare_gl"] = {{"fps", bare.fps}, {"triangles", bare.triangles}};
+    // The share of the image the robot covers, so a reader sees the view is not empty.
+    render::Renderer renderer(context);
     twin::KinematicsData data(*vendor);
     forwardKinematics(*vendor, vendor->neutralConfiguration(), data);
-    const Eigen::Isometry3d X_WC = data.X_WL[zed.link];
-    const BareGlFigures bare = bareGl(context, *vendor, zed.camera, X_WC, kFrames);
-    const double ours = out["vendor_r1pro"]["full"]["ego_640x480"]["fps"];
-    out["vendor_r1pro"]["bare_gl"] = {{"fps", bare.fps}, {"triangles", bare.triangles}};
-    out["vendor_r1pro"]["ours"] = {{"fps", ours}, {"passes", "color, depth, segmentation"}};
+    const render::RenderedFrame f = renderer.render(render::robotScene(*vendor, data), front.camera, front.X_WC);
+    const double covered =
+        double(std::count_if(f.segmentation.data.begin(), f.segmentation.data.end(), [](auto id) { return id > 0; })) /
+        std::max<std::size_t>(1, f.segmentation.data.size());
+    out["vendor_r1pro"]["ours"] = {
+        {"fps", ours}, {"passes", "color, depth, segmentation"}, {"covered_pixels", covered}};
     out["ratio_vs_bare_gl"] = ours / bare.fps;
-    out["vendor_r1pro"]["mujoco"] = mujocoRender(*vendor, zed.camera, X_WC);
+    out["vendor_r1pro"]["mujoco"] = mujocoRender(*vendor, front.camera, front.X_WC);
   }
   const auto tesollo = test::preset("r1pro_tesollo", twin::ModelSource::kVendor);
   View vego = modelCamera(*tesollo, "ego"), vleft = modelCamera(*tesollo, "left_wrist"),

@@ -483,7 +483,7 @@ void World::step() {
   const double h = 1.0 / options_.physics_hz;
   if (!options_.motor_rows) driveJoints();
   else if (options_.gravity && options_.gravity_compensation) compensateGravity();
-  if (impl_->direct) impl_->stepBody(h, options_.gravity ? -9.81 : 0);
+  if (impl_->direct) impl_->stepBody(h, options_.gravity && !options_.gravity_compensation ? -9.81 : 0);
   else impl_->world.stepSimulation(h, 0, h);
   impl_->enforceLimits(*model_);
   time_ += h;
@@ -532,9 +532,13 @@ void World::driveJoints() {
     v[c] = m.q_mimic_multiplier[c] * v[l] + kGearErp * (gear - w.q[c]) / h;
   }
   for (int c = 0; c < m.nq; ++c) w.qdd[c] = (v[c] - w.qd[c]) / h;
-  const Eigen::Vector3d g(0, 0, options_.gravity ? -9.81 : 0);
+  // Gravity with its compensation is, on a fixed base, the same motion as
+  // no gravity: the direct step leaves both out (one pass fewer), and the
+  // torques it applies are then the loads the caps see.
+  const bool cancelled = w.direct && options_.gravity && options_.gravity_compensation;
+  const Eigen::Vector3d g(0, 0, options_.gravity && !cancelled ? -9.81 : 0);
   w.inverseDynamics(m, w.qdd, g, true, w.tau);
-  if (options_.gravity && options_.gravity_compensation) {
+  if (options_.gravity && options_.gravity_compensation && !cancelled) {
     w.inverseDynamics(m, w.zero, g, false, w.tau_gravity);
   } else {
     w.tau_gravity.setZero();

@@ -326,13 +326,19 @@ void SelfCollision::closePairs(const KinematicsData& data, const std::vector<std
       cache->last_hand.resize(nlinks);
       cache->motion_world.assign(nlinks, 0.0);
       cache->motion_hand.assign(nlinks, 0.0);
+      // Only the links of the list are tracked (a hand's pairs: its links).
+      std::vector<unsigned char> used(nlinks, 0);
+      for (const auto& [a, b] : pairs) used[a] = used[b] = 1;
+      for (int l = 0; l < nlinks; ++l)
+        if (used[l] && !im.pieces[l].empty()) cache->links.push_back(l);
+      for (std::size_t i = 0; i < pairs.size(); ++i) cache->world_motion |= !cache->same_hand[i];
     }
-    for (int l = 0; l < nlinks; ++l) {
-      if (im.pieces[l].empty()) continue;
+    for (int l : cache->links) {
       const Eigen::Isometry3d& X = data.X_WL[l];
       const Eigen::Isometry3d Xh = motionPose(l);
       if (cache->primed) {
-        cache->motion_world[l] += motionBound(cache->last_world[l], X, im.centre_L[l], im.radius[l]);
+        if (cache->world_motion)
+          cache->motion_world[l] += motionBound(cache->last_world[l], X, im.centre_L[l], im.radius[l]);
         cache->motion_hand[l] += motionBound(cache->last_hand[l], Xh, im.centre_L[l], im.radius[l]);
       }
       cache->last_world[l] = X;

@@ -103,6 +103,8 @@ class CollisionCache {
   // relative to the link's hand root (the same outside hands).
   std::vector<Eigen::Isometry3d> last_world, last_hand;
   std::vector<double> motion_world, motion_hand;
+  std::vector<int> links;  // the links the pair list names, with pieces
+  bool world_motion = false;  // some pair is not within one hand: world motion is tracked
   bool primed = false;
 };
 

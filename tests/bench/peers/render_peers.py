@@ -4,12 +4,13 @@ Mesa llvmpipe on a machine without a GPU) drawing the vendor Galaxea R1 Pro
 meshes) the way egotwin-bench render's `vendor_r1pro` measures egotwin
 (tests/bench/render_bench.cc), beside egotwin's figure from the same run.
 
-The same view: a pinhole camera at zed_link (an optical frame: z forward,
-y down) with egotwin's ego intrinsics halved (640x480, fx = fy = 350, centred)
-and at HD720 (1280x720, fx = fy = 700); the right arm sweeping
-q = 0.3 sin(0.2 k + c) between frames (k the frame, c the coordinate's
-index); one untimed warm-up frame (mesh upload), then N frames (20, 5 with
---quick) timed: frames per second.
+The view is the render bench's (tests/bench/render_bench.cc, frontView): a
+pinhole camera 1.8 m in front of the robot looking back at it, egotwin's ego
+intrinsics halved (640x480); egotwin-bench render sends it to run_view
+(`--view FILE`) and reports ours, a bare-GL floor and MuJoCo from that one
+run; run() here reads them back. (zed_link, the head camera's own frame,
+sits inside the vendor head mesh: neither renderer sees the robot from it.)
+One untimed warm-up frame (mesh upload), then N frames timed.
 
 Per frame egotwin reads back RGB, metric depth and per-link ids. MuJoCo's
 closest equivalent, timed as `fps`: one colour pass read back with its depth
@@ -226,26 +227,6 @@ def gl_renderer() -> str:
     return GL.glGetString(GL.GL_RENDERER).decode()
 
 
-def run_mujoco(vendor: Path, frames: int) -> dict:
-    """MuJoCo on both views: fps with RGB, depth and ids, and RGB alone."""
-    import mujoco
-
-    text, loaded, skipped = vendor_urdf_text(vendor / VENDOR_URDF)
-    out: dict = {"version": mujoco.__version__, "urdf": VENDOR_URDF, "meshes_loaded": len(loaded),
-                 "meshes_skipped": skipped, "frames": frames}
-    for key, (width, height, fy) in VIEWS.items():
-        model = build_model(mujoco, text, width, height)
-        full = measure(mujoco, model, width, height, fy, frames, with_depth_ids=True)
-        rgb = measure(mujoco, model, width, height, fy, frames, with_depth_ids=False)
-        out[key] = {"fps": full["fps"], "fps_rgb": rgb["fps"], "width": width, "height": height,
-                    "triangles": full["triangles"], "ms_per_frame": full["ms_per_frame"],
-                    "covered_pixels": full["covered_pixels"],
-                    "first_frame_ms": full["first_frame_ms"]}
-    out.update({k: out["ego_640x480"][k] for k in ("fps", "fps_rgb", "width", "height", "triangles")})
-    out["mesh_triangles"] = int(sum(build_model(mujoco, text, 640, 480).mesh_facenum))
-    return out
-
-
 def run_view(view: dict) -> dict:
     """The render bench's request (tests/bench/render_bench.cc, mujocoRender):
     {urdf, width, height, fx, fy, cx, cy, frames, X_WC (16 numbers, row
@@ -268,45 +249,26 @@ def run_view(view: dict) -> dict:
     return out
 
 
-def run_ours(ctx: dict) -> dict:
-    """egotwin-bench render --json: vendor_r1pro.ours.fps where the bench has
-    that key, else its full-mesh zed_link views (vendor_r1pro.full)."""
-    bench = ps.bench_json(ctx, "render")
-    if "error" in bench:
-        raise RuntimeError(bench["error"])
-    vendor = bench.get("vendor_r1pro")
-    if not vendor:
-        raise RuntimeError("egotwin-bench render gave no vendor_r1pro figures (vendor models not found?)")
-    out: dict = {"gl_renderer": bench.get("gl_renderer"), "model_triangles": vendor.get("model_triangles")}
-    for key in VIEWS:
-        out[key] = vendor["full"][key]
-    for key in ("bare_gl", "mujoco"):  # the render bench's own floor and MuJoCo figure, same run
-        if key in vendor:
-            out[f"render_bench_{key}"] = vendor[key]
-    if "ours" in vendor and "fps" in vendor["ours"]:
-        out["fps"], out["source"] = vendor["ours"]["fps"], "egotwin-bench render: vendor_r1pro.ours.fps"
-    else:
-        out["fps"], out["source"] = vendor["full"]["ego_640x480"]["fps"], \
-            "egotwin-bench render: vendor_r1pro.full.ego_640x480.fps"
-    return out
-
-
 def run(ctx: dict) -> dict:
-    """MuJoCo's figures and ours, with ours / MuJoCo per view."""
+    """The render bench's own comparison, one `egotwin-bench render` run: ours,
+    the bare-GL floor (the same triangles, one flat shader) and MuJoCo (this
+    module's run_view, asked by the bench) on the vendor R1 Pro from the same
+    camera in front of it (render_bench.cc frontView), at 640x480."""
     if not ctx.get("vendor"):
         return {"error": "no vendor models folder (--vendor or EGOTWIN_VENDOR_MODELS)"}
-    frames = QUICK_FRAMES if ctx["quick"] else FRAMES
-    out: dict = {"model": VENDOR_URDF, "camera": CAMERA_LINK, "mujoco_gl": os.environ.get("MUJOCO_GL")}
-    for name, fn in (("mujoco", lambda: run_mujoco(Path(ctx["vendor"]), frames)), ("ours", lambda: run_ours(ctx))):
-        try:
-            out[name] = fn()
-        except Exception as e:
-            out[name] = {"error": f"{type(e).__name__}: {e}"}
-    if "error" not in out["mujoco"] and "error" not in out["ours"]:
-        out["ratios"] = {"fps": ps.ratio(out["ours"]["fps"], out["mujoco"]["fps"])}
-        for key in VIEWS:
-            out["ratios"][key] = ps.ratio(out["ours"][key]["fps"], out["mujoco"][key]["fps"])
-            out["ratios"][key + "_vs_rgb_only"] = ps.ratio(out["ours"][key]["fps"], out["mujoco"][key]["fps_rgb"])
+    bench = ps.bench_json(ctx, "render")
+    if "error" in bench:
+        return {"error": bench["error"]}
+    vendor = bench.get("vendor_r1pro")
+    if not vendor or "ours" not in vendor:
+        return {"error": "egotwin-bench render gave no vendor_r1pro figures (vendor models not found?)"}
+    out = {"model": VENDOR_URDF, "view": "front_640x480 (render_bench.cc frontView)",
+           "gl_renderer": bench.get("gl_renderer"), "ours": vendor["ours"], "bare_gl": vendor["bare_gl"],
+           "mujoco": vendor["mujoco"], "ratio_vs_bare_gl": bench.get("ratio_vs_bare_gl"),
+           "ours_1280x720": vendor["full"]["front_1280x720"]}
+    if "error" not in vendor["mujoco"]:
+        out["ratios"] = {"fps": ps.ratio(vendor["ours"]["fps"], vendor["mujoco"]["fps"]),
+                         "fps_vs_rgb_only": ps.ratio(vendor["ours"]["fps"], vendor["mujoco"]["fps_rgb"])}
     return out
 
 

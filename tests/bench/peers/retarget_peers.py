@@ -467,6 +467,10 @@ def run(ctx: dict) -> dict:
     dex: dict = {"version": ps.version_of("dex-retargeting")}
     for kind in ("vector", "dexpilot"):
         dex[kind] = dex_figures(ctx, kind, urdf, hand, keypoints, targets, wrist_rot, scale)
+    # The headline figures: the vector optimizer, the closer of its two to the fingertip targets here.
+    dex["headline"] = "vector"
+    for key in ("us", "tip_error_mm", "collision_frames"):
+        dex[key] = dex["vector"][key]
     out["dex_retargeting"] = dex
     out["ratios"] = {"note": "ours / peer: us (< 1: ours faster), tip_error_mm (< 1: ours closer)"}
     for kind in ("vector", "dexpilot"):

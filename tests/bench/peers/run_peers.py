@@ -78,8 +78,8 @@ CLAIMS = {
     "physics_per_log": {"part": "physics", "figure": "realtime_factor, the worst of the per-log ratios",
                         "peers": {"pybullet": ("pybullet", "worst_log"), "mujoco": ("mujoco", "worst_log"),
                                   "mujoco_default_integrator": ("mujoco", "default_integrator", "worst_log")}},
-    "render": {"figure": "fps (vendor R1 Pro from zed_link)",
-               "peers": {"mujoco_640x480": ("ego_640x480",), "mujoco_1280x720": ("ego_1280x720",)}},
+    "render": {"figure": "fps (vendor R1 Pro from a camera in front of it, 640x480)",
+               "peers": {"mujoco": ("fps",), "mujoco_rgb_only": ("fps_vs_rgb_only",)}},
 }
 
 

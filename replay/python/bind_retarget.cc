@@ -11,9 +11,11 @@
 #include "replay/pipeline/teleop_step.h"
 #include "replay/python/bindings.h"
 #include "retarget/dg5f_angles.h"
+#include "retarget/fingertip_retarget.h"
 #include "retarget/hand_map.h"
 #include "retarget/keypoint_angles.h"
 #include "retarget/wrist_pose.h"
+#include "twin/human_hand.h"
 
 namespace egotwin::python {
 namespace {
@@ -103,9 +105,87 @@ ArmIk makeArmIk(const Robot& robot, const std::string& side, const std::string& 
   return {robot, replay::makeTeleopRig(robot.model, {}, retarget::loadWristCalibration(path)), parseSide(side)};
 }
 
+// (N, 20) anatomical angles (rad) → (N, 21, 3) keypoints (m, wrist frame)
+// of the standard human hand of that length.
+nb::ndarray<nb::numpy, double> humanKeypoints(const DoubleIn& angles, const std::string& side_name, double length) {
+  const twin::HandSide side = parseSide(side_name);
+  const std::size_t n = rowsOf(angles, 20, "angles");
+  std::vector<double> out(n * 21 * 3);
+  {
+    nb::gil_scoped_release release;
+    const twin::HumanHandModel hand = twin::standardHumanHand(length);
+    twin::HandAngles a;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::copy(angles.data() + 20 * i, angles.data() + 20 * (i + 1), a.begin());
+      const twin::HandKeypoints k = twin::humanHandKeypoints(hand, a, side);
+      for (int p = 0; p < 21; ++p)
+        for (int d = 0; d < 3; ++d) out[(i * 21 + p) * 3 + d] = k[p][d];
+    }
+  }
+  return toNumpy(std::move(out), {n, 21, 3});
+}
+
+// The fingertip-vector retargeter on one hand, warm-started frame to frame
+// as a stream: q (N, nq) from `base` with the hand written in, success (N,),
+// residual (N,) m, iterations (N,).
+struct Fingertips {
+  Robot robot;
+  std::shared_ptr<const retarget::FingertipRetargeter> retargeter;
+};
+
+nb::tuple retargetStream(const Fingertips& f, const DoubleIn& keypoints, const DoubleIn& base) {
+  const twin::RobotModel& m = *f.robot.model;
+  if (keypoints.ndim() != 3 || keypoints.shape(1) != 21 || keypoints.shape(2) != 3)
+    throw nb::value_error("keypoints: expected shape (N, 21, 3), m, in the wrist frame");
+  Eigen::VectorXd q0 = m.neutralConfiguration();
+  if (base.size() != 0) {
+    if (base.ndim() != 1 || base.shape(0) != static_cast<std::size_t>(m.nq))
+      throw nb::value_error("base: expected shape (nq,)");
+    q0 = Eigen::Map<const Eigen::VectorXd>(base.data(), m.nq);
+  }
+  const std::size_t n = keypoints.shape(0), nq = m.nq;
+  std::vector<double> q(n * nq), residual(n);
+  std::vector<std::uint8_t> success(n);
+  std::vector<std::int32_t> iterations(n);
+  {
+    nb::gil_scoped_release release;
+    Eigen::VectorXd seed = f.retargeter->openConfiguration(), hand_q, row;
+    twin::HandKeypoints k;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int p = 0; p < 21; ++p) k[p] = Eigen::Map<const Eigen::Vector3d>(keypoints.data() + (i * 21 + p) * 3);
+      const retarget::FingertipResult r = f.retargeter->retarget(k, seed, hand_q);
+      row = q0;
+      f.retargeter->apply(hand_q, row);
+      std::copy(row.data(), row.data() + nq, q.data() + i * nq);
+      success[i] = r.success;
+      residual[i] = r.residual;
+      iterations[i] = r.iterations;
+      seed = hand_q;
+    }
+  }
+  return nb::make_tuple(toNumpy(std::move(q), {n, nq}), toNumpy(std::move(success), {n}),
+                        toNumpy(std::move(residual), {n}), toNumpy(std::move(iterations), {n}));
+}
+
 }  // namespace
 
 void bindRetarget(nb::module_& m) {
+  m.def("_human_hand_keypoints", &humanKeypoints, nb::arg("angles"), nb::arg("side"), nb::arg("hand_length"));
+  nb::class_<Fingertips>(m, "FingertipRetargeter",
+                         "Fingertip-vector retargeting of human keypoints onto one robot hand (the robot config's "
+                         "palm and fingertip links; docs/retargeting.md).")
+      .def(
+          "__init__",
+          [](Fingertips* self, const Robot& robot, const std::string& side) {
+            const twin::HandSide s = parseSide(side);
+            new (self) Fingertips{robot, std::make_shared<retarget::FingertipRetargeter>(
+                                             robot.model, retarget::fingertipOptions(*robot.model, s))};
+          },
+          nb::arg("robot"), nb::arg("side"))
+      .def_prop_ro("coordinates", [](const Fingertips& f) { return f.retargeter->coordinates(); },
+                   "the hand's independent robot coordinates")
+      .def("_retarget", &retargetStream, nb::arg("keypoints"), nb::arg("base"));
+
   nb::class_<HandMap>(m, "HandMap",
                       "A hand map bound to one hand of a robot: human hand angles straight into robot joint "
                       "targets (docs/hand-maps.md).")

@@ -231,3 +231,25 @@ def test_the_package_carries_type_stubs():
     here = Path(egotwin.__file__).parent
     assert (here / "_core.pyi").is_file() and (here / "py.typed").is_file()
     assert "class Robot" in (here / "_core.pyi").read_text()
+
+
+def test_human_hand_keypoints_round_trip_through_keypoints_to_angles():
+    rng = np.random.default_rng(6)
+    angles = np.zeros((8, 20))
+    angles[:, 0:4] = rng.uniform(0.1, 0.5, (8, 4))  # thumb
+    for i in range(4, 20):
+        angles[:, i] = rng.uniform(-0.2, 0.2, 8) if i % 4 == 0 else rng.uniform(0.1, 1.0, 8)
+    for side in ("left", "right"):
+        keypoints = egotwin.human_hand_keypoints(angles, side)
+        assert keypoints.shape == (8, 21, 3)
+        back, ok = egotwin.keypoints_to_angles(keypoints, side)
+        assert ok.all() and np.abs(back - angles).max() < 1e-9
+
+
+def test_fingertip_retargeter_follows_a_hand_within_the_limits(robot):
+    angles = np.tile(np.linspace(0.0, 0.8, 20), (6, 1))
+    angles[:, ::4] = 0.05
+    result = egotwin.FingertipRetargeter(robot, "right").retarget(egotwin.human_hand_keypoints(angles, "right"))
+    assert result.q.shape == (6, robot.nq) and result.success.all()
+    assert np.all(result.residual < 0.03)  # m: human tips are never matched exactly
+    assert np.all(result.q >= robot.q_lower - 1e-12) and np.all(result.q <= robot.q_upper + 1e-12)

@@ -44,7 +44,8 @@ from ._core import ArmIk, CollisionAudit, ModelError, Robot  # noqa: E402,F401
 
 __all__ = [
     "Robot", "HandMap", "MapResult", "ArmIk", "CollisionAudit", "Contacts", "ModelError",
-    "keypoints_to_angles", "hamer_map_input", "check_self_collision",
+    "keypoints_to_angles", "hamer_map_input", "human_hand_keypoints", "FingertipRetargeter", "FingertipResult",
+    "check_self_collision",
     "replay", "ReplayResult", "audit", "render", "export", "Renderer", "RenderedView",
 ]
 
@@ -101,6 +102,33 @@ def hamer_map_input(keypoints, side: str):
     order rj_dg_1_1 .. rj_dg_5_4) and ok (N,) bool."""
     angles, ok = _core._hamer_map_input(_f64(keypoints, "keypoints"), side)
     return angles, ok.astype(bool)
+
+
+def human_hand_keypoints(angles, side: str, hand_length: float = 0.19) -> np.ndarray:
+    """(N, 20) anatomical angles (rad, Manus slot order) to the (N, 21, 3) keypoints (m, HaMeR/MANO
+    order, wrist frame) of the standard human hand of that length (m; docs/human-hand.md)."""
+    return _core._human_hand_keypoints(_f64(angles, "angles"), side, float(hand_length))
+
+
+@dataclass(frozen=True)
+class FingertipResult:
+    """q: (N, nq) rad, the base configuration with the hand written in; success: (N,) bool;
+    residual: (N,) m, RMS over the five tips; iterations: (N,)."""
+
+    q: np.ndarray
+    success: np.ndarray
+    residual: np.ndarray
+    iterations: np.ndarray
+
+
+class FingertipRetargeter(_core.FingertipRetargeter):
+    """Fingertip-vector retargeting onto one robot hand (docs/retargeting.md)."""
+
+    def retarget(self, keypoints, base=None) -> FingertipResult:
+        """(N, 21, 3) keypoints (m, wrist frame) as one stream, each frame warm-started from the last."""
+        q, ok, residual, iterations = self._retarget(
+            _f64(keypoints, "keypoints"), _f64(base if base is not None else np.empty(0), "base"))
+        return FingertipResult(q, ok.astype(bool), residual, iterations)
 
 
 @dataclass(frozen=True)

@@ -47,6 +47,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -422,18 +423,41 @@ def read_targets(path: Path) -> tuple[list[str], list[list[float]]]:
 
 # ---------------------------------------------------------------------------
 
+def egotwin_package(ctx: dict):
+    """egotwin's Python package from the bench's build folder (BUILD/replay/python), or None."""
+    package_dir = Path(ctx["bench"]).resolve().parent / "replay" / "python"
+    if (package_dir / "egotwin").is_dir() and str(package_dir) not in sys.path:
+        sys.path.insert(0, str(package_dir))
+    os.environ.setdefault("EGOTWIN_ASSETS", str(ctx["assets"]))
+    try:
+        import egotwin
+        return egotwin
+    except ImportError:
+        return None
+
+
 def ours_figures(ctx: dict, keypoints: np.ndarray, hand: Hand, targets: list[np.ndarray]) -> dict:
-    """egotwin's fingertip retargeter (egotwin-bench retarget) and its HaMeR map."""
+    """egotwin's fingertip retargeter (egotwin-bench retarget's timing; its
+    poses on this stream through the Python package, audited as dex's are)
+    and its HaMeR map."""
     bench = ps.bench_json(ctx, "retarget")
     hamer = hamer_on_keypoints(ctx, keypoints, hand, targets)
     hamer["us_keypoints_to_input"] = bench.get("keypoints_to_hamer_input_us")
-    return {"us": bench.get("fingertip_retarget_us"), "us_cold": bench.get("fingertip_retarget_cold_us"),
-            "tip_error_mm": bench.get("fingertip_retarget_residual_mm"),
-            "iterations": bench.get("fingertip_retarget_iterations"),
-            "collision_frames": None,
-            "collision_frames_note": "needs the fingertip hook (hooks_wanted): no per-frame q comes out",
-            "stream": "egotwin-bench retarget's own (the same formula; 1000 frames)",
-            "hamer_map": hamer}
+    out = {"us": bench.get("fingertip_retarget_us"), "us_cold": bench.get("fingertip_retarget_cold_us"),
+           "tip_error_mm": bench.get("fingertip_retarget_residual_mm"),
+           "iterations": bench.get("fingertip_retarget_iterations"),
+           "stream": "egotwin-bench retarget's own (the same formula; 1000 frames)",
+           "hamer_map": hamer}
+    egotwin = egotwin_package(ctx)
+    if egotwin is None:
+        out["collision_frames"] = None
+        out["collision_frames_note"] = "the egotwin package is not in the build folder (EGOTWIN_PYTHON_MODULE)"
+        return out
+    robot = egotwin.Robot(ps.ROBOT)
+    result = egotwin.FingertipRetargeter(robot, "right").retarget(keypoints)
+    out.update(audit_poses(ctx, "ours_fingertip", list(robot.coordinate_names), list(result.q)))
+    out["collision_poses"] = "egotwin.FingertipRetargeter on this stream, warm-started frame to frame"
+    return out
 
 
 def dex_figures(ctx: dict, kind: str, urdf: Path, hand: Hand, keypoints: np.ndarray, targets: list[np.ndarray],
@@ -460,9 +484,16 @@ def run(ctx: dict) -> dict:
     hand = Hand(urdf)
     wrist_rot, scale = targets_setup(hand)
     keypoints = np.array([human_keypoints(a) for a in bench_angles(frames)])
+    egotwin = egotwin_package(ctx)
+    if egotwin is not None:  # egotwin's own hand model, checked against the copy above
+        own = egotwin.human_hand_keypoints(bench_angles(frames), "right")
+        keypoints_check = float(np.abs(own - keypoints).max())
+        keypoints = own
     targets = [tip_targets(k, wrist_rot, scale) for k in keypoints]
     out: dict = {"frames": frames, "scale": scale, "hooks_wanted": HOOKS,
                  "human_model_check": check_human_model(ctx),
+                 "keypoints": ("egotwin.human_hand_keypoints (max |copy - egotwin| %.2g m)" % keypoints_check
+                               if egotwin is not None else "the harness's copy of the hand model"),
                  "ours": ours_figures(ctx, keypoints, hand, targets)}
     dex: dict = {"version": ps.version_of("dex-retargeting")}
     for kind in ("vector", "dexpilot"):

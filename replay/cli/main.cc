@@ -433,7 +433,7 @@ void addReplayCommand(CLI::App& app, Invocation& inv) {
   replay_cmd->add_flag("--no-self-contact", replay.no_self_contact,
                        "the hands' links pass through each other in the Bullet world");
   replay_cmd->add_option("--out", replay.out, "output folder")->required();
-  addModelSourceOption(replay_cmd, replay.robot.model_source);
+  addModelOptions(replay_cmd, replay.robot);
   replay_cmd->callback([&inv] { inv.command = [&inv] { return runReplay(inv.replay); }; });
 }
 
@@ -473,7 +473,7 @@ void addRenderCommand(CLI::App& app, Invocation& inv) {
   render_cmd->add_option("--rate", render.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   render_cmd->add_flag("--no-physics", render.replay.no_physics, "kinematic replay: the achieved q is the target");
   render_cmd->add_option("--out", render.replay.out, "output folder")->required();
-  addModelSourceOption(render_cmd, render.replay.robot.model_source);
+  addModelOptions(render_cmd, render.replay.robot);
   render_cmd->callback([&inv] { inv.command = [&inv] { return runRender(inv.render); }; });
 }
 
@@ -511,7 +511,7 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
                          "whole export (merge orders shards by it)")->check(CLI::NonNegativeNumber);
   export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
-  addModelSourceOption(export_cmd, export_args.replay.robot.model_source);
+  addModelOptions(export_cmd, export_args.replay.robot);
   export_cmd->callback([&inv] { inv.command = [&inv] { return runExport(inv.export_args); }; });
 }
 
@@ -528,7 +528,7 @@ void addAuditCommand(CLI::App& app, Invocation& inv) {
                         "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
   audit_cmd->add_option("--rate", audit.rate, "frame rate of the audit clock (Hz)")->capture_default_str();
   audit_cmd->add_option("--out", audit.out, "output folder")->required();
-  addModelSourceOption(audit_cmd, audit.robot.model_source);
+  addModelOptions(audit_cmd, audit.robot);
   audit_cmd->callback([&inv] { inv.command = [&inv] { return runAudit(inv.audit); }; });
 }
 

@@ -112,14 +112,15 @@ target_include_directories(egotwin-bench PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${oro
 target_link_libraries(egotwin-bench PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
   ${KDL_PARSER_LIBRARY} CLI11::CLI11 fcl)
 set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# egotwin-bench peers and the render bench's MuJoCo figures run the scripts
+# of tests/bench/peers/ in the peers' venv.
+set(EGOTWIN_PEERS_PYTHON "${PROJECT_BINARY_DIR}/venvs/peers/bin/python" CACHE FILEPATH
+  "Python of the peers' venv (tests/bench/peers/make_venv.sh)")
+set_source_files_properties(bench/render_bench.cc bench/egotwin_bench.cc PROPERTIES COMPILE_DEFINITIONS
+  "EGOTWIN_PEERS_PYTHON_DEFAULT=\"${EGOTWIN_PEERS_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
 if(EGOTWIN_WITH_EGL)
   target_sources(egotwin-bench PRIVATE bench/render_bench.cc bench/bare_gl.cc bench/export_bench.cc)
   target_link_libraries(egotwin-bench PRIVATE OpenGL::OpenGL)
-  # MuJoCo's figures in the render bench come from the peers' venv (tests/bench/peers/).
-  set(EGOTWIN_PEERS_PYTHON "${PROJECT_BINARY_DIR}/venvs/peers/bin/python" CACHE FILEPATH
-    "Python of the peers' venv (tests/bench/peers/make_venv.sh)")
-  set_source_files_properties(bench/render_bench.cc bench/egotwin_bench.cc PROPERTIES COMPILE_DEFINITIONS
-    "EGOTWIN_PEERS_PYTHON_DEFAULT=\"${EGOTWIN_PEERS_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
 endif()
 
 # The house rules (docs/architecture.md): includes one way down the stack,

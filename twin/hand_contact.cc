@@ -36,7 +36,6 @@ int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& 
   const RobotModel& m = *model_;
   geometry_.closePairs(data, pairs_, options_.margin, close_, &cache_);
   const int k = static_cast<int>(close_.size()), n = static_cast<int>(coordinates_.size());
-  last_contacts_ = 0;
   if (k == 0 || n == 0) return 0;
   A_.setZero(k, n);
   if (static_cast<int>(nonzero_.size()) < k) nonzero_.resize(k);
@@ -88,8 +87,7 @@ int HandContact::project(const KinematicsData& data, double h, Eigen::VectorXd& 
     if (change < options_.tolerance) break;
   }
   for (int j = 0; j < n; ++j) v[coordinates_[j]] = x_[j];
-  last_contacts_ = static_cast<int>((lambda_.array() > 0).count());
-  return last_contacts_;
+  return static_cast<int>((lambda_.array() > 0).count());
 }
 
 }  // namespace egotwin::twin

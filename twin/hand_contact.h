@@ -53,7 +53,6 @@ class HandContact {
   int project(const KinematicsData& data, double h, Eigen::VectorXd& v);
 
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
-  int contactsInLastStep() const { return last_contacts_; }
 
  private:
   std::shared_ptr<const RobotModel> model_;
@@ -69,7 +68,6 @@ class HandContact {
   Eigen::RowVectorXd row_;     // scratch: a row over every coordinate
   Eigen::VectorXd b_, lambda_, x_, row_norm_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J_a_, J_b_;
-  int last_contacts_ = 0;
 };
 
 }  // namespace egotwin::twin

@@ -150,7 +150,7 @@ void makeRenderer(Renderer* self, const Robot& robot, double lod) {
 
 nb::tuple renderView(Renderer& r, const DoubleIn& q, const std::string& camera_name) {
   const twin::RobotModel& m = *r.robot.model;
-  if (q.ndim() != 1 || q.shape(0) != static_cast<std::size_t>(m.nq)) throw nb::value_error("q: expected shape (nq,)");
+  const Eigen::VectorXd q_render = configurationOf(m, q, "q");
   int camera = -1;
   std::string names;
   for (std::size_t c = 0; c < m.cameras.size(); ++c) {
@@ -162,7 +162,7 @@ nb::tuple renderView(Renderer& r, const DoubleIn& q, const std::string& camera_n
   {
     nb::gil_scoped_release release;
     r.context->makeCurrent();
-    twin::forwardKinematics(m, Eigen::Map<const Eigen::VectorXd>(q.data(), m.nq), *r.data);
+    twin::forwardKinematics(m, q_render, *r.data);
     render::updateRobotPoses(r.scene, *r.data);
     render::setCameraHousingVisible(r.scene, m, camera, false);
     f = r.renderer->render(r.scene, m.cameras[camera], render::cameraPose(m, *r.data, camera));

@@ -35,11 +35,6 @@ nb::ndarray<nb::numpy, double> vector(const Eigen::VectorXd& v) {
   return toNumpy(std::vector<double>(v.data(), v.data() + v.size()), {static_cast<std::size_t>(v.size())});
 }
 
-Eigen::VectorXd configuration(const twin::RobotModel& m, const DoubleIn& q) {
-  if (rowsOf(q, m.nq, "q") != 1 || q.ndim() != 1) throw nb::value_error("q: expected one configuration, shape (nq,)");
-  return Eigen::Map<const Eigen::VectorXd>(q.data(), m.nq);
-}
-
 // Poses of every link (frames = false) or named frame, (N, count, 4, 4).
 nb::ndarray<nb::numpy, double> poses(const Robot& r, const DoubleIn& q, bool frames) {
   const twin::RobotModel& m = *r.model;
@@ -61,7 +56,7 @@ nb::ndarray<nb::numpy, double> poses(const Robot& r, const DoubleIn& q, bool fra
 nb::ndarray<nb::numpy, double> jacobian(const Robot& r, const DoubleIn& q, const std::string& name, bool frame,
                                         const std::vector<double>& point) {
   const twin::RobotModel& m = *r.model;
-  const Eigen::VectorXd qv = configuration(m, q);
+  const Eigen::VectorXd qv = configurationOf(m, q, "q");
   if (point.size() != 3) throw nb::value_error("point: expected 3 values (m, in the link frame)");
   twin::KinematicsData data(m);
   twin::forwardKinematics(m, qv, data);
@@ -126,7 +121,7 @@ void bindModel(nb::module_& m) {
       .def(
           "apply_mimic",
           [](const Robot& r, const DoubleIn& q) {
-            Eigen::VectorXd v = configuration(*r.model, q);
+            Eigen::VectorXd v = configurationOf(*r.model, q, "q");
             r.model->applyMimic(v);
             return vector(v);
           },

@@ -38,12 +38,7 @@ HandMap makeHandMap(const std::string& name_or_path, const Robot& robot, const s
 nb::tuple mapSamples(const HandMap& h, const DoubleIn& values, const DoubleIn& base) {
   const twin::RobotModel& m = *h.robot.model;
   const std::size_t n = rowsOf(values, 20, "values");
-  Eigen::VectorXd q0 = m.neutralConfiguration();
-  if (base.size() != 0) {
-    if (base.ndim() != 1 || base.shape(0) != static_cast<std::size_t>(m.nq))
-      throw nb::value_error("base: expected shape (nq,)");
-    q0 = Eigen::Map<const Eigen::VectorXd>(base.data(), m.nq);
-  }
+  const Eigen::VectorXd q0 = configurationOr(m, base, m.neutralConfiguration(), "base");
   const std::size_t nq = m.nq;
   std::vector<double> q(n * nq), unclamped(n * nq, std::nan(""));
   std::vector<std::uint8_t> clamped(n * nq, 0), valid(n, 0);
@@ -137,12 +132,7 @@ nb::tuple retargetStream(const Fingertips& f, const DoubleIn& keypoints, const D
   const twin::RobotModel& m = *f.robot.model;
   if (keypoints.ndim() != 3 || keypoints.shape(1) != 21 || keypoints.shape(2) != 3)
     throw nb::value_error("keypoints: expected shape (N, 21, 3), m, in the wrist frame");
-  Eigen::VectorXd q0 = m.neutralConfiguration();
-  if (base.size() != 0) {
-    if (base.ndim() != 1 || base.shape(0) != static_cast<std::size_t>(m.nq))
-      throw nb::value_error("base: expected shape (nq,)");
-    q0 = Eigen::Map<const Eigen::VectorXd>(base.data(), m.nq);
-  }
+  const Eigen::VectorXd q0 = configurationOr(m, base, m.neutralConfiguration(), "base");
   const std::size_t n = keypoints.shape(0), nq = m.nq;
   std::vector<double> q(n * nq), residual(n);
   std::vector<std::uint8_t> success(n);
@@ -252,10 +242,8 @@ void bindRetarget(nb::module_& m) {
       .def(
           "forward",
           [](const ArmIk& a, const DoubleIn& q) {
-            if (q.ndim() != 1 || q.shape(0) != static_cast<std::size_t>(a.robot.model->nq))
-              throw nb::value_error("q: expected shape (nq,)");
             Eigen::VectorXd chain(a.ik().dof());
-            a.ik().extract(Eigen::Map<const Eigen::VectorXd>(q.data(), q.shape(0)), chain);
+            a.ik().extract(configurationOf(*a.robot.model, q, "q"), chain);
             std::vector<double> out(16);
             putPose(a.ik().forward(chain), out.data());
             return toNumpy(std::move(out), {4, 4});
@@ -266,12 +254,7 @@ void bindRetarget(nb::module_& m) {
           [](const ArmIk& a, const DoubleIn& X, const DoubleIn& seed, bool restarts) {
             const twin::RobotModel& m = *a.robot.model;
             if (X.ndim() != 2 || X.shape(0) != 4 || X.shape(1) != 4) throw nb::value_error("X_base_tool: expected (4, 4)");
-            Eigen::VectorXd q = a.rig->posture;
-            if (seed.size() != 0) {
-              if (seed.ndim() != 1 || seed.shape(0) != static_cast<std::size_t>(m.nq))
-                throw nb::value_error("seed: expected shape (nq,)");
-              q = Eigen::Map<const Eigen::VectorXd>(seed.data(), m.nq);
-            }
+            Eigen::VectorXd q = configurationOr(m, seed, a.rig->posture, "seed");
             const Eigen::Isometry3d target = poseFrom(X.data());
             Eigen::VectorXd chain(a.ik().dof()), out(a.ik().dof());
             a.ik().extract(q, chain);

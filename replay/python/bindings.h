@@ -40,6 +40,11 @@ nb::ndarray<nb::numpy, T> toNumpy(std::vector<T>&& data, std::vector<std::size_t
 // Rows of an (N, width) or (width,) input; throws ValueError naming `what`.
 std::size_t rowsOf(const DoubleIn& a, std::size_t width, const char* what);
 twin::HandSide parseSide(const std::string& side);
+// One configuration of shape (nq,); throws ValueError naming `what`. The
+// second form gives `fallback` for an empty array (the argument left out).
+Eigen::VectorXd configurationOf(const twin::RobotModel& m, const DoubleIn& q, const char* what);
+Eigen::VectorXd configurationOr(const twin::RobotModel& m, const DoubleIn& q, const Eigen::VectorXd& fallback,
+                                const char* what);
 // An (N, 4, 4) row-major stack of poses.
 void putPose(const Eigen::Isometry3d& X, double* out);
 Eigen::Isometry3d poseFrom(const double* rowmajor16);

@@ -16,6 +16,17 @@ std::size_t rowsOf(const DoubleIn& a, std::size_t width, const char* what) {
                             .c_str());
 }
 
+Eigen::VectorXd configurationOf(const twin::RobotModel& m, const DoubleIn& q, const char* what) {
+  if (q.ndim() != 1 || q.shape(0) != static_cast<std::size_t>(m.nq))
+    throw nb::value_error((std::string(what) + ": expected one configuration, shape (" + std::to_string(m.nq) + ",)").c_str());
+  return Eigen::Map<const Eigen::VectorXd>(q.data(), m.nq);
+}
+
+Eigen::VectorXd configurationOr(const twin::RobotModel& m, const DoubleIn& q, const Eigen::VectorXd& fallback,
+                                const char* what) {
+  return q.size() == 0 ? fallback : configurationOf(m, q, what);
+}
+
 twin::HandSide parseSide(const std::string& side) {
   if (side == "left") return twin::HandSide::kLeft;
   if (side == "right") return twin::HandSide::kRight;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace egotwin::bench {
@@ -34,6 +35,20 @@ inline double medianUs(int reps, const std::function<void()>& fn) {
   }
   return quantile(t, 0.5);
 }
+
+// The peers' venv python (tests/bench/peers/): $EGOTWIN_PEERS_PYTHON, else
+// the build folder's venvs/peers.
+std::string peersPython();
+
+// A script run for its JSON: stdout parsed as one object (from its first
+// '{'), the script's stderr passed through to ours, never into the JSON.
+struct ScriptJson {
+  int status = 0;
+  bool parsed = false;
+  nlohmann::json out;  // the object when parsed
+  std::string output;  // what stdout held
+};
+ScriptJson runJsonScript(const std::string& command);
 
 nlohmann::json benchTwin();
 nlohmann::json benchIk();

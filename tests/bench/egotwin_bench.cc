@@ -89,10 +89,28 @@ json benchTwin() {
 // in the peers' own venv (made first by make_venv.sh from its pinned
 // requirements.txt, kept while they are unchanged). Our figures there come
 // from this program's other benchmarks, run by the script in the same run.
+std::string peersPython() {
+  const char* env = std::getenv("EGOTWIN_PEERS_PYTHON");
+  return env && *env ? env : EGOTWIN_PEERS_PYTHON_DEFAULT;
+}
+
+ScriptJson runJsonScript(const std::string& command) {
+  ScriptJson r;
+  r.status = egotwin::test::run("( " + command + " 2>&3 ) 3>&2", r.output);
+  const std::size_t start = r.output.find('{');
+  try {
+    if (start != std::string::npos) {
+      r.out = json::parse(r.output.substr(start));
+      r.parsed = true;
+    }
+  } catch (const std::exception&) {
+  }
+  return r;
+}
+
 json benchPeers() {
   const std::string peers = std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/peers";
-  const char* env = std::getenv("EGOTWIN_PEERS_PYTHON");
-  const std::string python = env ? env : EGOTWIN_PEERS_PYTHON_DEFAULT;
+  const std::string python = peersPython();
   const std::string venv = std::filesystem::path(python).parent_path().parent_path().string();
   std::string output;
   if (egotwin::test::run("bash " + egotwin::test::shellQuote(peers + "/make_venv.sh") + " " +
@@ -109,17 +127,12 @@ json benchPeers() {
   if (!egotwin::test::vendorModels().empty())
     command += " --vendor " + egotwin::test::shellQuote(egotwin::test::vendorModels());
   if (std::getenv("EGOTWIN_BENCH_QUICK")) command += " --quick";
-  // The script's progress lines on our stderr, its JSON alone on the pipe.
-  const int status = egotwin::test::run("( " + command + " 2>&3 ) 3>&2", output);
-  try {
-    json out = json::parse(output.substr(output.find('{')));
-    out.erase("bench");
-    out.erase("machine");
-    if (status != 0) out["exit_status"] = status;
-    return out;
-  } catch (const std::exception&) {
-    return {{"error", "run_peers.py failed (" + std::to_string(status) + "): " + output.substr(0, 4000)}};
-  }
+  ScriptJson r = runJsonScript(command);
+  if (!r.parsed) return {{"error", "run_peers.py failed (" + std::to_string(r.status) + "): " + r.output.substr(0, 4000)}};
+  r.out.erase("bench");
+  r.out.erase("machine");
+  if (r.status != 0) r.out["exit_status"] = r.status;
+  return r.out;
 }
 
 }  // namespace egotwin::bench

@@ -76,8 +76,7 @@ Eigen::Isometry3d frontView() {
 // MuJoCo rendering the same URDF from the same camera, in the peers' venv
 // (EGOTWIN_PEERS_PYTHON, default BUILD/venvs/peers/bin/python).
 json mujocoRender(const twin::RobotModel& model, const twin::CameraDesc& camera, const Eigen::Isometry3d& X_WC) {
-  const char* env = std::getenv("EGOTWIN_PEERS_PYTHON");
-  const std::string python = env ? env : EGOTWIN_PEERS_PYTHON_DEFAULT;
+  const std::string python = peersPython();
   if (!std::ifstream(python)) return {{"error", "no peers venv at " + python + " (tests/bench/peers/make_venv.sh)"}};
   const std::string view =
       (std::filesystem::temp_directory_path() / ("egotwin-mujoco-view-" + std::to_string(::getpid()) + ".json")).string();
@@ -88,15 +87,12 @@ json mujocoRender(const twin::RobotModel& model, const twin::CameraDesc& camera,
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) v["X_WC"].push_back(X_WC.matrix()(r, c));
   std::ofstream(view) << v.dump();
-  std::string output;
-  const int status = test::run(test::shellQuote(python) + " " + test::shellQuote(std::string(EGOTWIN_BENCH_SOURCE_DIR) +
-                                   "/peers/render_peers.py") + " --view " + test::shellQuote(view) + " 2>&1", output);
+  const ScriptJson r = runJsonScript(test::shellQuote(python) + " " +
+                                     test::shellQuote(std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/peers/render_peers.py") +
+                                     " --view " + test::shellQuote(view));
   std::remove(view.c_str());
-  try {
-    if (status == 0) return json::parse(output.substr(output.find('{')));
-  } catch (const std::exception&) {
-  }
-  return {{"error", "render_peers.py failed (" + std::to_string(status) + "): " + output.substr(0, 2000)}};
+  if (r.status == 0 && r.parsed) return r.out;
+  return {{"error", "render_peers.py failed (" + std::to_string(r.status) + "): " + r.output.substr(0, 2000)}};
 }
 
 json measure(const render::EglContext& context, const twin::RobotModel& model, const std::vector<View>& views,

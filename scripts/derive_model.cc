@@ -1,26 +1,28 @@
 // egotwin-derive-model: writes one of the project's embedded models from a
 // vendor URDF. The kinematics and inertia are the vendor's figures, carried
 // over number by number (joint origins, axes, limits, mimic, masses); the
-// geometry is the project's own: each link's collision mesh is replaced by
-// a box or a capsule (a cylinder and two spheres) fitted to it, used for
-// both collision and visuals. docs/models.md says how and why.
+// geometry is derived by the project's own code: each collision mesh as its
+// convex decomposition, every piece's hull cut down to a vertex budget and
+// written as its own OBJ (one convex <collision> each, as any URDF reader
+// takes a mesh), and each visual mesh simplified to a triangle budget, one
+// OBJ per material with its colour. docs/models.md says how and why.
 //
-//   egotwin-derive-model VENDOR.urdf --out OUT.urdf [--drop LINK]...
-//       [--model-path DIR]... [--cite TEXT] [--shrink LINK=FACTOR]...
-//       [--clip LINK:AXIS<VALUE | LINK:AXIS>VALUE]... [--split LINK:AXIS=VALUE]... [--box LINK]...
+//   egotwin-derive-model VENDOR.urdf --out OUT.urdf [--meshes SUBDIR]
+//       [--drop LINK]... [--model-path DIR]... [--cite TEXT]
+//       [--max-pieces N] [--tolerance M] [--hull-vertices N] [--visual-triangles N]
 #include <CLI/CLI.hpp>
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <sstream>
 
+#include "scripts/derived_geometry.h"
+#include "twin/decomposition_cache.h"
 #include "twin/errors.h"
 #include "twin/robot_description.h"
 #include "twin/urdf_loader.h"
@@ -60,101 +62,6 @@ std::string origin(const Eigen::Isometry3d& X) {
   return "<origin xyz=\"" + vec(X.translation()) + "\" rpy=\"" + vec(rpyOf(X.linear())) + "\"/>";
 }
 
-// The link's collision points in its own frame (visual points where it has no collision mesh).
-std::vector<Eigen::Vector3d> linkPoints(const LinkDesc& link) {
-  std::vector<Eigen::Vector3d> points;
-  for (const auto* set : {&link.collisions, &link.visuals}) {
-    for (const Geometry& g : *set)
-      if (g.kind == GeometryKind::kMesh && g.mesh)
-        for (const auto& part : g.mesh->parts)
-          for (const auto& v : part.vertices) points.push_back(g.X_LG * v.cast<double>());
-    if (!points.empty()) break;
-  }
-  return points;
-}
-
-struct Bounds {
-  Eigen::Matrix3d axes;  // columns, major extent first
-  Eigen::Vector3d lo, hi;
-  double volume() const { return (hi - lo).prod(); }
-};
-
-// The points' bounds along `axes`, with the axes reordered by extent.
-Bounds boundsAlong(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& axes) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
-  for (const auto& p : points) {
-    const Eigen::Vector3d a = axes.transpose() * p;
-    lo = lo.cwiseMin(a);
-    hi = hi.cwiseMax(a);
-  }
-  int order[3] = {0, 1, 2};
-  std::sort(order, order + 3, [&](int i, int j) { return hi[i] - lo[i] > hi[j] - lo[j]; });
-  Bounds b;
-  for (int k = 0; k < 3; ++k) {
-    b.axes.col(k) = axes.col(order[k]);
-    b.lo[k] = lo[order[k]];
-    b.hi[k] = hi[order[k]];
-  }
-  if (b.axes.determinant() < 0) {  // keep a rotation: flip the minor axis
-    b.axes.col(2) = -b.axes.col(2);
-    std::swap(b.lo[2], b.hi[2]);
-    b.lo[2] = -b.lo[2];
-    b.hi[2] = -b.hi[2];
-  }
-  return b;
-}
-
-// A box, or a capsule for an elongated link, fitted to the points: along
-// the link's own axes or the points' principal axes, whichever bounds them
-// tighter (the link's axes where it is within 10%: they read better), with
-// extents from the bounds. `shrink` scales the cross-section (palms whose
-// bounds enclose the finger roots).
-std::vector<Geometry> fit(const std::vector<Eigen::Vector3d>& points, double shrink, bool box_only) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
-  const Bounds own = boundsAlong(points, Eigen::Matrix3d::Identity());
-  const Bounds principal = boundsAlong(points, eigen.eigenvectors());
-  const Bounds& b = principal.volume() < 0.9 * own.volume() ? principal : own;
-  const Eigen::Matrix3d& axes = b.axes;
-  const Eigen::Vector3d extent = b.hi - b.lo;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = axes;
-  X.translation() = axes * ((b.lo + b.hi) / 2);
-
-  std::vector<Geometry> pieces;
-  const double radius = shrink * (extent.y() + extent.z()) / 4;
-  if (box_only || extent.x() < 1.4 * extent.y()) {
-    Geometry box;
-    box.kind = GeometryKind::kBox;
-    box.X_LG = X;
-    box.size = {extent.x(), shrink * extent.y(), shrink * extent.z()};
-    pieces.push_back(box);
-    return pieces;
-  }
-  // Capsule along the major axis, its caps at the bounds.
-  const double length = extent.x() - 2 * radius;
-  Eigen::Isometry3d X_cyl = X;  // URDF cylinders run along z
-  X_cyl.linear() = axes * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  Geometry cylinder;
-  cylinder.kind = GeometryKind::kCylinder;
-  cylinder.X_LG = X_cyl;
-  cylinder.size = {radius, radius, length};
-  pieces.push_back(cylinder);
-  for (double side : {-1.0, 1.0}) {
-    Geometry sphere;
-    sphere.kind = GeometryKind::kSphere;
-    sphere.X_LG = Eigen::Isometry3d::Identity();
-    sphere.X_LG.translation() = X * Eigen::Vector3d(side * length / 2, 0, 0);
-    sphere.size = Eigen::Vector3d::Constant(radius);
-    pieces.push_back(sphere);
-  }
-  return pieces;
-}
-
 // The colour a link shows in the vendor's visuals: its URDF material, else
 // the mesh materials weighted by triangle count, else grey.
 Rgba colourOf(const LinkDesc& link) {
@@ -173,7 +80,7 @@ Rgba colourOf(const LinkDesc& link) {
   return {float(sum[0] / weight), float(sum[1] / weight), float(sum[2] / weight), float(sum[3] / weight)};
 }
 
-std::string geometryXml(const Geometry& g) {
+std::string primitiveXml(const Geometry& g) {
   switch (g.kind) {
     case GeometryKind::kBox: return "<box size=\"" + vec(g.size) + "\"/>";
     case GeometryKind::kCylinder:
@@ -181,159 +88,214 @@ std::string geometryXml(const Geometry& g) {
     case GeometryKind::kSphere: return "<sphere radius=\"" + num(g.size.x()) + "\"/>";
     case GeometryKind::kMesh: break;
   }
-  throw std::logic_error("fitted geometry is never a mesh");
+  throw std::logic_error("a mesh is written as its own file");
 }
 
-// Rounds fitted sizes and poses to 0.1 mm: they are estimates, and short
-// numbers keep the file readable.
-double mm(double v) { return std::round(v * 1e4) / 1e4; }
-Geometry rounded(Geometry g) {
-  for (int i = 0; i < 3; ++i) g.size[i] = mm(g.size[i]);
-  g.X_LG.translation() = g.X_LG.translation().unaryExpr(&mm);
-  return g;
+std::string rgbaXml(const Rgba& c) {
+  char rgba[96];
+  std::snprintf(rgba, sizeof rgba, "%.3f %.3f %.3f %.3f", c[0], c[1], c[2], c[3]);
+  return rgba;
+}
+
+// What a derivation made, for the summary line and docs/models.md.
+struct Tally {
+  int pieces = 0, max_piece_vertices = 0;
+  double max_decomposition_deviation = 0, max_simplification_error = 0;
+  std::size_t visual_triangles = 0, vendor_visual_triangles = 0;
+};
+
+// Writes a link's geometry: the URDF elements into xml, the meshes as OBJ
+// files under dir (named after the link, referenced as subdir/...).
+class GeometryWriter {
+ public:
+  GeometryWriter(std::filesystem::path dir, std::string subdir, egotwin::derive::PieceOptions pieces,
+                 std::size_t visual_triangles)
+      : dir_(std::move(dir)), subdir_(std::move(subdir)), pieces_(std::move(pieces)),
+        visual_triangles_(visual_triangles) {}
+
+  void link(const LinkDesc& link, std::ostream& xml) {
+    int file = 0;
+    for (const Geometry& g : link.visuals) {
+      if (g.kind != GeometryKind::kMesh) {
+        element(xml, "visual", g.X_LG, primitiveXml(g), g.color.value_or(colourOf(link)), link.name + "_v" + std::to_string(file++));
+        continue;
+      }
+      if (!g.mesh) continue;
+      tally.vendor_visual_triangles += g.mesh->triangleCount();
+      const auto simple = egotwin::derive::visualMesh(g.mesh, visual_triangles_);
+      for (const auto& part : simple->parts) {
+        egotwin::derive::ObjObject o{"visual"};
+        for (const auto& p : part.vertices) o.vertices.push_back(p.cast<double>());
+        for (std::size_t k = 0; k + 2 < part.indices.size(); k += 3)
+          o.triangles.push_back({int(part.indices[k]), int(part.indices[k + 1]), int(part.indices[k + 2])});
+        const std::string name = link.name + "_v" + std::to_string(file++);
+        egotwin::derive::writeObj((dir_ / (name + ".obj")).string(), {o});
+        tally.visual_triangles += o.triangles.size();
+        element(xml, "visual", g.X_LG, meshXml(name + ".obj"),
+                g.color ? *g.color : part.color.value_or(colourOf(link)), name);
+      }
+    }
+    file = 0;
+    for (const Geometry& g : link.collisions) {
+      if (g.kind != GeometryKind::kMesh) {
+        element(xml, "collision", g.X_LG, primitiveXml(g), std::nullopt, "");
+        continue;
+      }
+      if (!g.mesh) continue;
+      std::vector<egotwin::derive::ObjObject> objects;
+      egotwin::derive::PieceOptions options = pieces_;
+      if (const auto it = link_pieces.find(link.name); it != link_pieces.end())
+        options.decomposition.max_pieces = it->second;
+      const auto derived = egotwin::derive::collisionPieces(*g.mesh, options);
+      for (const auto& piece : derived) {
+        objects.push_back({"piece" + std::to_string(objects.size()), piece.vertices, piece.triangles});
+        ++tally.pieces;
+        tally.max_piece_vertices = std::max<int>(tally.max_piece_vertices, piece.vertices.size());
+        tally.max_decomposition_deviation = std::max(tally.max_decomposition_deviation, piece.decomposition_deviation);
+        tally.max_simplification_error = std::max(tally.max_simplification_error, piece.simplification_error);
+      }
+      if (objects.empty()) continue;
+      if (verbose) {
+        double dev = 0, err = 0;
+        for (const auto& piece : derived) dev = std::max(dev, piece.decomposition_deviation), err = std::max(err, piece.simplification_error);
+        std::fprintf(stderr, "  %s: %zu pieces, decomposition within %.3f mm, simplification within %.3f mm\n",
+                     link.name.c_str(), derived.size(), dev * 1e3, err * 1e3);
+      }
+      const std::string name = link.name + "_c" + std::to_string(file++) + ".obj";
+      egotwin::derive::writeObj((dir_ / name).string(), objects);
+      element(xml, "collision", g.X_LG, meshXml(name), std::nullopt, "");
+    }
+  }
+
+  Tally tally;
+  bool verbose = false;
+  std::map<std::string, int> link_pieces;  // --pieces LINK=N
+
+ private:
+  std::string meshXml(const std::string& name) const {
+    return "<mesh filename=\"" + subdir_ + "/" + name + "\"/>";
+  }
+  static void element(std::ostream& xml, const char* kind, const Eigen::Isometry3d& X, const std::string& geometry,
+                      const std::optional<Rgba>& colour, const std::string& material) {
+    xml << "    <" << kind << ">\n      " << origin(X) << "\n      <geometry>" << geometry << "</geometry>\n";
+    if (colour) xml << "      <material name=\"" << material << "\"><color rgba=\"" << rgbaXml(*colour) << "\"/></material>\n";
+    xml << "    </" << kind << ">\n";
+  }
+
+  std::filesystem::path dir_;
+  std::string subdir_;
+  egotwin::derive::PieceOptions pieces_;
+  std::size_t visual_triangles_;
+};
+
+void writeInertial(const egotwin::twin::Inertial& in, std::ostream& xml) {
+  const Eigen::Matrix3d& I = in.inertia;
+  xml << "    <inertial>\n      " << origin(in.X_LCom) << "\n"
+      << "      <mass value=\"" << num(in.mass) << "\"/>\n"
+      << "      <inertia ixx=\"" << num(I(0, 0)) << "\" ixy=\"" << num(I(0, 1)) << "\" ixz=\"" << num(I(0, 2))
+      << "\" iyy=\"" << num(I(1, 1)) << "\" iyz=\"" << num(I(1, 2)) << "\" izz=\"" << num(I(2, 2))
+      << "\"/>\n    </inertial>\n";
+}
+
+void writeJoint(const egotwin::twin::JointDesc& j, std::ostream& xml) {
+  xml << "  <joint name=\"" << j.name << "\" type=\"" << egotwin::twin::toString(j.type) << "\">\n"
+      << "    " << origin(j.X_PJ) << "\n"
+      << "    <parent link=\"" << j.parent << "\"/>\n    <child link=\"" << j.child << "\"/>\n";
+  if (j.type != JointType::kFixed) {
+    xml << "    <axis xyz=\"" << vec(j.axis) << "\"/>\n    <limit";
+    if (j.type != JointType::kContinuous) xml << " lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\"";
+    xml << " effort=\"" << num(j.effort) << "\" velocity=\"" << num(j.velocity) << "\"/>\n";
+    if (j.damping != 0 || j.friction != 0)
+      xml << "    <dynamics damping=\"" << num(j.damping) << "\" friction=\"" << num(j.friction) << "\"/>\n";
+    if (j.mimic)
+      xml << "    <mimic joint=\"" << j.mimic->joint << "\" multiplier=\"" << num(j.mimic->multiplier)
+          << "\" offset=\"" << num(j.mimic->offset) << "\"/>\n";
+  }
+  xml << "  </joint>\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes an embedded egotwin model from a vendor URDF: the vendor's kinematics and inertia, fitted primitive geometry."};
-  std::string input, output, cite;
-  std::vector<std::string> drop, model_path, shrink_args;
+  CLI::App app{"Writes an embedded egotwin model from a vendor URDF: the vendor's kinematics and inertia, "
+               "geometry derived from its meshes (convex pieces for collision, simplified visuals)."};
+  std::string input, output, cite, subdir = "meshes";
+  std::vector<std::string> drop, model_path;
+  egotwin::derive::PieceOptions pieces;
+  pieces.cache_dir = egotwin::twin::defaultDecompositionCacheDir();
+  std::size_t visual_triangles = 2000;
   app.add_option("urdf", input, "vendor URDF")->required()->check(CLI::ExistingFile);
   app.add_option("--out", output, "URDF to write")->required();
+  app.add_option("--meshes", subdir, "folder beside the URDF the OBJ files go to (default: meshes)");
   app.add_option("--drop", drop, "remove this link and everything below it");
   app.add_option("--model-path", model_path, "folders searched for package:// meshes");
   app.add_option("--cite", cite, "where the vendor figures come from, for the file's header");
-  app.add_option("--shrink", shrink_args, "LINK=FACTOR: scale a fitted box's or capsule's cross-section");
-  std::vector<std::string> clip_args, split_args;
-  std::set<std::string> boxes;
-  app.add_option("--box", boxes, "LINK: fit a box even where the link is elongated (palms)");
-  app.add_option("--split", split_args,
-                 "LINK:AXIS=VALUE: fit that link as two pieces, its mesh either side of the plane");
-  app.add_option("--clip", clip_args,
-                 "LINK:AXIS<VALUE or LINK:AXIS>VALUE (AXIS x, y or z of the link frame, VALUE in m): "
-                 "fit that link to the part of its mesh on that side only");
+  app.add_option("--max-pieces", pieces.decomposition.max_pieces, "convex pieces per collision mesh (default: 16)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--tolerance", pieces.decomposition.tolerance,
+                 "m: pieces are split while their hulls stand off the mesh by more (default: 0.0002)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--merge-tolerance", pieces.merge_tolerance,
+                 "m: neighbouring pieces are merged while their hull stands off them by at most this (default: 0.0003)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-merged", pieces.max_merged, "pieces per collision mesh after merging, at most (default: no cap)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--hull-vertices", pieces.max_vertices, "vertices per convex piece, at most (default: 32)")
+      ->check(CLI::Range(4, 1000));
+  app.add_option("--visual-triangles", visual_triangles, "triangles per visual mesh, at most (default: 2000)")
+      ->check(CLI::Range(4, 1000000));
+  std::vector<std::string> piece_args;
+  app.add_option("--pieces", piece_args, "LINK=N: that link's meshes get N convex pieces each, not --max-pieces");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "one line per link's collision mesh: pieces and how far they stand off");
   CLI11_PARSE(app, argc, argv);
   try {
     egotwin::twin::UrdfOptions options;
     options.model_path = egotwin::twin::ModelPath::fromEnvironment(model_path);
     egotwin::twin::RobotDescription d = egotwin::twin::loadUrdf(input, options);
     for (const auto& link : drop) d.removeSubtree(link);
-    std::map<std::string, double> shrink;
-    for (const auto& s : shrink_args) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos) throw std::runtime_error("--shrink wants LINK=FACTOR, got " + s);
-      shrink[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
+    const std::filesystem::path dir = std::filesystem::absolute(output).parent_path() / subdir;
+    std::filesystem::create_directories(dir);
+    GeometryWriter geometry(dir, subdir, pieces, visual_triangles);
+    geometry.verbose = verbose;
+    for (const auto& arg : piece_args) {
+      const auto eq = arg.find('=');
+      const std::string link = arg.substr(0, eq);
+      const int n = eq == std::string::npos ? 0 : std::atoi(arg.c_str() + eq + 1);
+      if (n < 1) throw std::runtime_error("--pieces wants LINK=N with N >= 1, got " + arg);
+      if (!d.findLink(link)) throw std::runtime_error("--pieces: no link '" + link + "'");
+      geometry.link_pieces[link] = n;
     }
-
-    // Splits: link -> (axis, value): the link is fitted as two pieces, one each side.
-    std::multimap<std::string, std::pair<int, double>> splits;
-    for (const auto& c : split_args) {
-      const auto colon = c.find(':');
-      if (colon == std::string::npos || c.size() < colon + 4 || c[colon + 2] != '=' ||
-          std::string("xyz").find(c[colon + 1]) == std::string::npos)
-        throw std::runtime_error("--split wants LINK:AXIS=VALUE, got " + c);
-      splits.emplace(c.substr(0, colon), std::pair{static_cast<int>(std::string("xyz").find(c[colon + 1])),
-                                                   std::stod(c.substr(colon + 3))});
-    }
-    // Clips: link -> (axis, sign, value); a point p is kept where sign * (p[axis] - value) <= 0.
-    struct Clip { int axis; double sign, value; };
-    std::multimap<std::string, Clip> clips;
-    for (const auto& c : clip_args) {
-      const auto colon = c.find(':');
-      const auto op = c.find_first_of("<>", colon == std::string::npos ? 0 : colon);
-      if (colon == std::string::npos || op != colon + 2 || std::string("xyz").find(c[colon + 1]) == std::string::npos)
-        throw std::runtime_error("--clip wants LINK:AXIS<VALUE or LINK:AXIS>VALUE, got " + c);
-      clips.emplace(c.substr(0, colon), Clip{static_cast<int>(std::string("xyz").find(c[colon + 1])),
-                                             c[op] == '<' ? 1.0 : -1.0, std::stod(c.substr(op + 1))});
-    }
-    for (const auto& [link, clip] : clips)
-      if (!d.findLink(link)) throw std::runtime_error("--clip: no link '" + link + "'");
-    for (const auto& link : boxes)
-      if (!d.findLink(link)) throw std::runtime_error("--box: no link '" + link + "'");
-    for (const auto& [link, factor] : shrink)
-      if (!d.findLink(link)) throw std::runtime_error("--shrink: no link '" + link + "'");
 
     std::ostringstream xml;
     xml << "<?xml version=\"1.0\"?>\n"
         << "<!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).\n"
         << "     Joint origins, axes, limits, mimic terms and inertials are the vendor's\n"
         << "     figures" << (cite.empty() ? "" : ", from " + cite) << ".\n"
-        << "     Geometry is egotwin's own: a box or a capsule per link, fitted to the\n"
-        << "     bounds of the vendor's collision mesh. -->\n"
+        << "     Geometry is derived from the vendor's meshes by egotwin's own code: each\n"
+        << "     collision mesh as convex pieces (at most " << pieces.decomposition.max_pieces << " per mesh, "
+        << pieces.max_vertices << " vertices each),\n"
+        << "     each visual mesh simplified to at most " << visual_triangles << " triangles. -->\n"
         << "<robot name=\"" << d.name << "\">\n";
     for (const LinkDesc& link : d.links) {
       xml << "  <link name=\"" << link.name << "\">\n";
-      if (link.inertial.present) {
-        const auto& in = link.inertial;
-        const Eigen::Matrix3d& I = in.inertia;
-        xml << "    <inertial>\n      " << origin(in.X_LCom) << "\n"
-            << "      <mass value=\"" << num(in.mass) << "\"/>\n"
-            << "      <inertia ixx=\"" << num(I(0, 0)) << "\" ixy=\"" << num(I(0, 1)) << "\" ixz=\""
-            << num(I(0, 2)) << "\" iyy=\"" << num(I(1, 1)) << "\" iyz=\"" << num(I(1, 2))
-            << "\" izz=\"" << num(I(2, 2)) << "\"/>\n    </inertial>\n";
-      }
-      auto points = linkPoints(link);
-      for (auto [it, end] = clips.equal_range(link.name); it != end; ++it) {
-        const Clip& c = it->second;
-        points.erase(std::remove_if(points.begin(), points.end(),
-                                    [&](const Eigen::Vector3d& p) { return c.sign * (p[c.axis] - c.value) > 0; }),
-                     points.end());
-      }
-      std::vector<std::vector<Eigen::Vector3d>> parts{points};
-      for (auto [it, end] = splits.equal_range(link.name); it != end; ++it) {
-        std::vector<std::vector<Eigen::Vector3d>> halves;
-        for (const auto& part : parts) {
-          std::vector<Eigen::Vector3d> below, above;
-          for (const auto& p : part) (p[it->second.first] < it->second.second ? below : above).push_back(p);
-          for (auto* half : {&below, &above})
-            if (half->size() >= 4) halves.push_back(std::move(*half));
-        }
-        parts = std::move(halves);
-      }
-      std::vector<Geometry> pieces;
-      const auto sh = shrink.find(link.name);
-      for (const auto& part : parts)
-        if (part.size() >= 4)
-          for (auto& g : fit(part, sh == shrink.end() ? 1.0 : sh->second, boxes.count(link.name) > 0))
-            pieces.push_back(g);
-      if (!pieces.empty()) {
-        const Rgba c = colourOf(link);
-        char rgba[96];
-        std::snprintf(rgba, sizeof rgba, "%.3f %.3f %.3f %.3f", c[0], c[1], c[2], c[3]);
-        for (const char* element : {"visual", "collision"})
-          for (const Geometry& raw : pieces) {
-            const Geometry g = rounded(raw);
-            xml << "    <" << element << ">\n      " << origin(g.X_LG) << "\n      <geometry>"
-                << geometryXml(g) << "</geometry>\n";
-            if (std::string(element) == "visual")
-              xml << "      <material name=\"" << link.name << "\"><color rgba=\"" << rgba << "\"/></material>\n";
-            xml << "    </" << element << ">\n";
-          }
-      }
+      if (link.inertial.present) writeInertial(link.inertial, xml);
+      geometry.link(link, xml);
       xml << "  </link>\n";
     }
-    for (const auto& j : d.joints) {
-      xml << "  <joint name=\"" << j.name << "\" type=\"" << egotwin::twin::toString(j.type) << "\">\n"
-          << "    " << origin(j.X_PJ) << "\n"
-          << "    <parent link=\"" << j.parent << "\"/>\n    <child link=\"" << j.child << "\"/>\n";
-      if (j.type != JointType::kFixed) {
-        xml << "    <axis xyz=\"" << vec(j.axis) << "\"/>\n    <limit";
-        if (j.type != JointType::kContinuous) xml << " lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\"";
-        xml << " effort=\"" << num(j.effort) << "\" velocity=\"" << num(j.velocity) << "\"/>\n";
-        if (j.damping != 0 || j.friction != 0)
-          xml << "    <dynamics damping=\"" << num(j.damping) << "\" friction=\"" << num(j.friction) << "\"/>\n";
-        if (j.mimic)
-          xml << "    <mimic joint=\"" << j.mimic->joint << "\" multiplier=\"" << num(j.mimic->multiplier)
-              << "\" offset=\"" << num(j.mimic->offset) << "\"/>\n";
-      }
-      xml << "  </joint>\n";
-    }
+    for (const auto& j : d.joints) writeJoint(j, xml);
     xml << "</robot>\n";
     std::ofstream out(output);
     out << xml.str();
+    out.close();
     if (!out) throw std::runtime_error("cannot write " + output);
-    std::cerr << "wrote " << output << ": " << d.links.size() << " links, " << d.joints.size() << " joints\n";
+    const Tally& t = geometry.tally;
+    std::fprintf(stderr,
+                 "wrote %s: %zu links, %zu joints; %d convex pieces (at most %d vertices; decomposition within "
+                 "%.3f mm, simplification within %.3f mm); visuals %zu triangles of the vendor's %zu\n",
+                 output.c_str(), d.links.size(), d.joints.size(), t.pieces, t.max_piece_vertices,
+                 t.max_decomposition_deviation * 1e3, t.max_simplification_error * 1e3, t.visual_triangles,
+                 t.vendor_visual_triangles);
   } catch (const std::exception& e) {
     std::cerr << "egotwin-derive-model: " << e.what() << "\n";
     return 1;

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "twin/decomposition_cache.h"
+#include "twin/geometry/union_find.h"
 
 namespace egotwin::twin {
 namespace {
@@ -25,6 +26,62 @@ constexpr double kCapsuleFit = 1e-6;
 // m: a witness point this close to a hull face lies on it (GJK's points
 // are combinations of the hull's own vertices).
 constexpr double kOnFace = 1e-9;
+
+// m: a mesh vertex this far above a face's plane still leaves the shell
+// convex (files round their coordinates to a few micrometres at most).
+constexpr double kConvexSlack = 1e-6;
+
+// The mesh's shells (its triangles' connected parts, per part) as point
+// sets, when every one of them is closed (each edge on two triangles) and
+// convex: a mesh made of convex pieces (the embedded models' files, one
+// object per piece) is taken as those pieces, exactly, with no
+// decomposition. Empty otherwise (a file whose faces do not share their
+// vertices, as STL's split by normal do, is never taken for pieces).
+std::vector<std::vector<Vec3>> convexShells(const TriangleMesh& mesh) {
+  std::vector<std::vector<Vec3>> shells;
+  for (const MeshPart& part : mesh.parts) {
+    const int n = static_cast<int>(part.vertices.size());
+    geometry::UnionFind sets(n);
+    for (std::size_t k = 0; k + 2 < part.indices.size(); k += 3) {
+      sets.join(int(part.indices[k]), int(part.indices[k + 1]));
+      sets.join(int(part.indices[k]), int(part.indices[k + 2]));
+    }
+    std::map<std::pair<unsigned, unsigned>, int> edges;
+    for (std::size_t k = 0; k + 2 < part.indices.size(); k += 3)
+      for (int e = 0; e < 3; ++e) {
+        const unsigned u = part.indices[k + e], v = part.indices[k + (e + 1) % 3];
+        ++edges[{std::min(u, v), std::max(u, v)}];
+      }
+    for (const auto& [edge, count] : edges)
+      if (count != 2) return {};
+    std::map<int, std::size_t> shell_of;  // representative -> index into shells
+    std::vector<std::size_t> shell(n, 0);
+    std::vector<bool> used(n, false);
+    for (unsigned i : part.indices) used[i] = true;
+    const std::size_t first = shells.size();
+    for (int i = 0; i < n; ++i) {
+      if (!used[i]) continue;
+      const auto [it, added] = shell_of.emplace(sets.find(i), shells.size());
+      if (added) shells.emplace_back();
+      shell[i] = it->second;
+      shells[it->second].push_back(part.vertices[i].cast<double>());
+    }
+    // Convex: every vertex of a shell on or below each of its faces' planes.
+    for (std::size_t k = 0; k + 2 < part.indices.size(); k += 3) {
+      const Vec3 a = part.vertices[part.indices[k]].cast<double>(), b = part.vertices[part.indices[k + 1]].cast<double>(),
+                 c = part.vertices[part.indices[k + 2]].cast<double>();
+      const Vec3 normal = (b - a).cross(c - a);
+      const double area2 = normal.norm();
+      if (area2 < 1e-14) continue;  // a sliver says nothing about the side
+      const Vec3 n = normal / area2;
+      for (const Vec3& v : shells[shell[part.indices[k]]])
+        if (n.dot(v - a) > kConvexSlack) return {};
+    }
+    for (std::size_t s = first; s < shells.size(); ++s)
+      if (shells[s].size() < 4) return {};
+  }
+  return shells;
+}
 
 CollisionPiece::Shape publicShape(Shape s) {
   switch (s) {
@@ -105,7 +162,10 @@ const std::vector<const PieceHull*>& Builder::meshHulls(const TriangleMesh& mesh
     h->support = geometry::supportHull(points);
     out.push_back(&keep(std::move(h)));
   };
-  if (options_.decompose_meshes) {
+  const auto convex = convexShells(mesh);
+  if (!convex.empty()) {
+    for (const auto& shell : convex) plain(shell);
+  } else if (options_.decompose_meshes) {
     if (decompositions_.find(&mesh) == decompositions_.end()) decompose({&mesh});
     const auto& [d, from_cache] = decompositions_.at(&mesh);
     ++(from_cache ? g_.stats.from_cache : g_.stats.decomposed);
@@ -326,12 +386,12 @@ CollisionGeometry buildCollisionGeometry(const RobotModel& m, const SelfCollisio
   g.public_pieces.resize(nlinks);
   g.exact.resize(nlinks);
   Builder builder(options, g);
-  if (options.decompose_meshes) {  // every distinct mesh first, in parallel
+  if (options.decompose_meshes) {  // every distinct mesh not made of convex pieces first, in parallel
     std::vector<const TriangleMesh*> meshes;
     for (int l = 0; l < nlinks; ++l)
       for (const auto& c : m.link_collisions[l])
         if (c.kind == GeometryKind::kMesh && c.mesh && c.mesh->vertexCount() > 0 &&
-            std::find(meshes.begin(), meshes.end(), c.mesh.get()) == meshes.end())
+            std::find(meshes.begin(), meshes.end(), c.mesh.get()) == meshes.end() && convexShells(*c.mesh).empty())
           meshes.push_back(c.mesh.get());
     builder.decompose(meshes);
   }

@@ -6,6 +6,8 @@
 #include <assimp/scene.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 
 #include "twin/errors.h"
@@ -58,12 +60,50 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     collect(scene, node->mChildren[c], transform, scale, by_material);
 }
 
+// A Wavefront OBJ of positions and triangles only (`v x y z`, `f a b c`
+// with 1-based indices, `o`, `g` and comments), as the embedded models'
+// files are: read directly, as assimp would read it, in a fraction of the
+// time. Anything else (normals, texture coordinates, polygons, materials)
+// is assimp's: null.
+std::shared_ptr<TriangleMesh> readPlainObj(const std::string& path, const Eigen::Vector3f& scale) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  MeshPart part;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'o' || line[0] == 'g') continue;
+    std::istringstream fields(line.substr(1));
+    if (line.rfind("v ", 0) == 0) {
+      Eigen::Vector3f v;
+      if (!(fields >> v.x() >> v.y() >> v.z())) return nullptr;
+      part.vertices.push_back(v.cwiseProduct(scale));
+    } else if (line.rfind("f ", 0) == 0) {
+      long a, b, c;
+      std::string rest;
+      if (!(fields >> a >> b >> c) || (fields >> rest)) return nullptr;  // slashes, quads: assimp's
+      const long n = static_cast<long>(part.vertices.size());
+      for (long i : {a, b, c})
+        if (i < 1 || i > n) return nullptr;
+      part.indices.insert(part.indices.end(), {std::uint32_t(a - 1), std::uint32_t(b - 1), std::uint32_t(c - 1)});
+    } else {
+      return nullptr;
+    }
+  }
+  if (part.indices.empty()) return nullptr;
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->path = path;
+  mesh->parts.push_back(std::move(part));
+  return mesh;
+}
+
 }  // namespace
 
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
   if (!std::filesystem::is_regular_file(path))
     throw ModelError(path, "", "mesh file not found");
+  if (std::filesystem::path(path).extension() == ".obj")
+    if (auto mesh = readPlainObj(path, scale.cast<float>())) return mesh;
   Assimp::Importer importer;
   // URDF tools take COLLADA geometry in its own axes (the URDF origin places
   // it); assimp would otherwise rotate Z_UP files into Y-up.

@@ -14,6 +14,10 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// m: EPA stops once the deepest face lies this close to the boundary of A - B
+// (its depth is then that close to the true one: 0.1 um, far below what a
+// collision audit reads).
+constexpr double kEpaTolerance = 1e-7;
 
 struct EpaVertex {
   Vec3 w, a, b;
@@ -164,7 +168,7 @@ EpaResult epa(const PlacedShape& A, const PlacedShape& B, const Simplex& start) 
     const Face face = faces[best];
     const EpaVertex w = minkowski(A, B, face.n);
     const double reach = w.w.dot(face.n);
-    if (reach - face.dist <= 1e-10 + 1e-9 * std::abs(face.dist)) break;  // the face is on A - B's boundary
+    if (reach - face.dist <= kEpaTolerance) break;  // the face is within tolerance of A - B's boundary
     if (!poly.expand(w)) break;
     if (poly.size() > 2000) break;
   }

@@ -2,8 +2,9 @@
 <!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).
      Joint origins, axes, limits, mimic terms and inertials are the vendor's
      figures, from Tesollo DG-5F, tesollodelto/dg5f_ros2 @a5922656, dg5f_description/urdf/dg5f_right.urdf (BSD-3-Clause).
-     Geometry is egotwin's own: a box or a capsule per link, fitted to the
-     bounds of the vendor's collision mesh. -->
+     Geometry is derived from the vendor's meshes by egotwin's own code: each
+     collision mesh as convex pieces (at most 16 per mesh, 32 vertices each),
+     each visual mesh simplified to at most 150 triangles. -->
 <robot name="dg5f_right">
   <link name="rl_dg_mount">
     <inertial>
@@ -12,13 +13,13 @@
       <inertia ixx="1.0999e-05" ixy="-2.1734e-12" ixz="1.2441e-12" iyy="1.1018e-05" iyz="4.0435e-09" izz="2.0531e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.006" rpy="0 0 0"/>
-      <geometry><box size="0.062 0.0619 0.012"/></geometry>
-      <material name="rl_dg_mount"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_mount_v0.obj"/></geometry>
+      <material name="rl_dg_mount_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.006" rpy="0 0 0"/>
-      <geometry><box size="0.062 0.0619 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_mount_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_base">
@@ -28,13 +29,28 @@
       <inertia ixx="0.00048608" ixy="1.041e-05" ixz="1.7229e-05" iyy="0.00049085" iyz="-5.1908e-06" izz="0.00043369"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
-      <material name="rl_dg_base"><color rgba="0.077 0.077 0.068 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_base_v0.obj"/></geometry>
+      <material name="rl_dg_base_v0"><color rgba="0.000 0.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_base_v1.obj"/></geometry>
+      <material name="rl_dg_base_v1"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_base_v2.obj"/></geometry>
+      <material name="rl_dg_base_v2"><color rgba="0.400 0.400 0.400 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_base_v3.obj"/></geometry>
+      <material name="rl_dg_base_v3"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0003 0.0349" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0705 0.07 0.0698"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_base_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_palm">
@@ -44,22 +60,23 @@
       <inertia ixx="0.00052656" ixy="2.513e-06" ixz="-2.2304e-05" iyy="0.00041654" iyz="-4.8956e-05" izz="0.00045783"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0055 -0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
-      <material name="rl_dg_palm"><color rgba="0.624 0.624 0.612 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_palm_v0.obj"/></geometry>
+      <material name="rl_dg_palm_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <visual>
-      <origin xyz="-0.0045 -0.0024 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0663 0.064 0.032"/></geometry>
-      <material name="rl_dg_palm"><color rgba="0.624 0.624 0.612 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_palm_v1.obj"/></geometry>
+      <material name="rl_dg_palm_v1"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_palm_v2.obj"/></geometry>
+      <material name="rl_dg_palm_v2"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0055 -0.0025 0.015" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0669 0.0621 0.03"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.0045 -0.0024 0.046" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0663 0.064 0.032"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_palm_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_1">
@@ -69,31 +86,13 @@
       <inertia ixx="4.2707e-06" ixy="2.4123e-09" ixz="2.9055e-06" iyy="1.3718e-05" iyz="-1.3824e-09" izz="1.2161e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0201 0 0.0032" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><cylinder radius="0.0119" length="0.0388"/></geometry>
-      <material name="rl_dg_1_1"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0007 0 0.0032" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0119"/></geometry>
-      <material name="rl_dg_1_1"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0395 0 0.0032" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0119"/></geometry>
-      <material name="rl_dg_1_1"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_1_v0.obj"/></geometry>
+      <material name="rl_dg_1_1_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0201 0 0.0032" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><cylinder radius="0.0119" length="0.0388"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0007 0 0.0032" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0119"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0395 0 0.0032" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0119"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_2">
@@ -103,13 +102,13 @@
       <inertia ixx="1.9935e-06" ixy="-1.5774e-07" ixz="3.114e-09" iyy="1.459e-06" iyz="1.5774e-07" izz="1.9935e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
-      <material name="rl_dg_1_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_2_v0.obj"/></geometry>
+      <material name="rl_dg_1_2_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0257 0" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0235 0.0224 0.0224"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_3">
@@ -119,31 +118,13 @@
       <inertia ixx="5.9794e-06" ixy="-3.6014e-07" ixz="-1.3678e-09" iyy="2.458e-06" iyz="-2.3552e-09" izz="6.4181e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0179 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_1_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0009 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_1_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0349 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_1_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_3_v0.obj"/></geometry>
+      <material name="rl_dg_1_3_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0179 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0009 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0349 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_4">
@@ -153,31 +134,13 @@
       <inertia ixx="9.4915e-06" ixy="-1.5157e-07" ixz="3.4626e-09" iyy="2.9391e-06" iyz="3.7813e-07" izz="9.8194e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0205 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0393"/></geometry>
-      <material name="rl_dg_1_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0009 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_1_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0401 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_1_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_4_v0.obj"/></geometry>
+      <material name="rl_dg_1_4_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0205 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0393"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0009 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0401 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_1_tip">
@@ -187,13 +150,13 @@
       <inertia ixx="1.9895e-07" ixy="-3.0731e-11" ixz="2.1191e-12" iyy="2.5698e-07" iyz="1.3375e-08" izz="3.2445e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0088 0.0045" rpy="0 0 0"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
-      <material name="rl_dg_1_tip"><color rgba="0.800 0.800 0.800 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_tip_v0.obj"/></geometry>
+      <material name="rl_dg_1_tip_v0"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0088 0.0045" rpy="0 0 0"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_1_tip_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_2_1">
@@ -203,13 +166,18 @@
       <inertia ixx="6.5538e-06" ixy="3.9294e-08" ixz="-1.1507e-06" iyy="9.5305e-06" iyz="7.6072e-08" izz="7.0877e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0058 0.0008 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0467 0.0427 0.0239"/></geometry>
-      <material name="rl_dg_2_1"><color rgba="0.402 0.402 0.379 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_1_v0.obj"/></geometry>
+      <material name="rl_dg_2_1_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_1_v1.obj"/></geometry>
+      <material name="rl_dg_2_1_v1"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0058 0.0008 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0467 0.0427 0.0239"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_2_2">
@@ -219,31 +187,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_2_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_2_v0.obj"/></geometry>
+      <material name="rl_dg_2_2_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_2_3">
@@ -253,31 +203,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_2_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_3_v0.obj"/></geometry>
+      <material name="rl_dg_2_3_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_2_4">
@@ -287,31 +219,13 @@
       <inertia ixx="2.8592e-06" ixy="-5.9306e-09" ixz="2.1028e-07" iyy="2.3907e-06" iyz="1.8286e-07" izz="1.6592e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-      <material name="rl_dg_2_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_2_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_4_v0.obj"/></geometry>
+      <material name="rl_dg_2_4_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_2_tip">
@@ -321,13 +235,13 @@
       <inertia ixx="3.24447323464583e-07" ixy="2.11907398040965e-12" ixz="1.337493321886e-08" iyy="1.98954959099231e-07" iyz="-3.07311776926212e-11" izz="2.56982145081954e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
-      <material name="rl_dg_2_tip"><color rgba="0.800 0.800 0.800 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_tip_v0.obj"/></geometry>
+      <material name="rl_dg_2_tip_v0"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_2_tip_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_3_1">
@@ -337,13 +251,18 @@
       <inertia ixx="6.233e-06" ixy="1.1315e-07" ixz="-1.1589e-06" iyy="9.3331e-06" iyz="3.5383e-08" izz="6.7817e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0058 0 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0466 0.0427 0.0224"/></geometry>
-      <material name="rl_dg_3_1"><color rgba="0.412 0.412 0.390 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_1_v0.obj"/></geometry>
+      <material name="rl_dg_3_1_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_1_v1.obj"/></geometry>
+      <material name="rl_dg_3_1_v1"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0058 0 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0466 0.0427 0.0224"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_3_2">
@@ -353,31 +272,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_3_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_2_v0.obj"/></geometry>
+      <material name="rl_dg_3_2_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_3_3">
@@ -387,31 +288,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_3_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_3_v0.obj"/></geometry>
+      <material name="rl_dg_3_3_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_3_4">
@@ -421,31 +304,13 @@
       <inertia ixx="2.8592e-06" ixy="-5.9306e-09" ixz="2.1028e-07" iyy="2.3907e-06" iyz="1.8286e-07" izz="1.6592e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-      <material name="rl_dg_3_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_3_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_4_v0.obj"/></geometry>
+      <material name="rl_dg_3_4_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_3_tip">
@@ -455,13 +320,13 @@
       <inertia ixx="3.24447323464583e-07" ixy="2.11907398040965e-12" ixz="1.337493321886e-08" iyy="1.98954959099231e-07" iyz="-3.07311776926212e-11" izz="2.56982145081954e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
-      <material name="rl_dg_3_tip"><color rgba="0.800 0.800 0.800 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_tip_v0.obj"/></geometry>
+      <material name="rl_dg_3_tip_v0"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_3_tip_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_4_1">
@@ -471,13 +336,18 @@
       <inertia ixx="6.5541e-06" ixy="1.8684e-07" ixz="-1.1508e-06" iyy="9.5306e-06" iyz="-5.3298e-09" izz="7.0879e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0058 -0.0008 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0467 0.0428 0.0239"/></geometry>
-      <material name="rl_dg_4_1"><color rgba="0.404 0.404 0.382 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_1_v0.obj"/></geometry>
+      <material name="rl_dg_4_1_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_1_v1.obj"/></geometry>
+      <material name="rl_dg_4_1_v1"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0058 -0.0008 0.0169" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.0467 0.0428 0.0239"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_4_2">
@@ -487,31 +357,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_4_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_2_v0.obj"/></geometry>
+      <material name="rl_dg_4_2_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_4_3">
@@ -521,31 +373,13 @@
       <inertia ixx="6.4181e-06" ixy="1.3678e-09" ixz="-2.3552e-09" iyy="5.9794e-06" iyz="3.6014e-07" izz="2.458e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_4_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_3_v0.obj"/></geometry>
+      <material name="rl_dg_4_3_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0209" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0039" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0379" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_4_4">
@@ -555,31 +389,13 @@
       <inertia ixx="2.8592e-06" ixy="-5.9306e-09" ixz="2.1028e-07" iyy="2.3907e-06" iyz="1.8286e-07" izz="1.6592e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-      <material name="rl_dg_4_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_4_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_4_v0.obj"/></geometry>
+      <material name="rl_dg_4_4_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0166" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0255"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0038" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0293" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_4_tip">
@@ -589,13 +405,13 @@
       <inertia ixx="3.24447323464583e-07" ixy="2.11907398040965e-12" ixz="1.337493321886e-08" iyy="1.98954959099231e-07" iyz="-3.07311776926212e-11" izz="2.56982145081954e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
-      <material name="rl_dg_4_tip"><color rgba="0.800 0.800 0.800 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_tip_v0.obj"/></geometry>
+      <material name="rl_dg_4_tip_v0"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_4_tip_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_1">
@@ -605,13 +421,18 @@
       <inertia ixx="2.36207639664085e-05" ixy="2.93907895931127e-07" ixz="2.26324366936635e-06" iyy="2.36540063110524e-05" iyz="4.47865100758349e-06" izz="1.12977296557035e-05"/>
     </inertial>
     <visual>
-      <origin xyz="-0.006 -0.0168 0.0116" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0482 0.0465 0.0344"/></geometry>
-      <material name="rl_dg_5_1"><color rgba="0.481 0.481 0.462 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_1_v0.obj"/></geometry>
+      <material name="rl_dg_5_1_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_1_v1.obj"/></geometry>
+      <material name="rl_dg_5_1_v1"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.006 -0.0168 0.0116" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.0482 0.0465 0.0344"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_2">
@@ -621,31 +442,13 @@
       <inertia ixx="1.99384439440442e-06" ixy="-8.19844977566199e-09" ixz="-1.59465145750793e-07" iyy="1.99384475671682e-06" iyz="-1.59463723420756e-07" izz="1.4598228332417e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0155" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-      <material name="rl_dg_5_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0047" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-      <material name="rl_dg_5_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0263" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-      <material name="rl_dg_5_2"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_2_v0.obj"/></geometry>
+      <material name="rl_dg_5_2_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0155" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0112" length="0.0216"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0047" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0263" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0112"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_3">
@@ -655,31 +458,13 @@
       <inertia ixx="6.41805423935041e-06" ixy="-1.36778125377832e-09" ixz="-2.35515982623531e-09" iyy="5.97938336588576e-06" iyz="-3.60143752502035e-07" izz="2.4580051713906e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0179" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-      <material name="rl_dg_5_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0009" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_5_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0349" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_5_3"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_3_v0.obj"/></geometry>
+      <material name="rl_dg_5_3_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0179" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0341"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0009" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0349" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_4">
@@ -689,31 +474,13 @@
       <inertia ixx="9.81936385229629e-06" ixy="3.46258177073373e-09" ixz="3.7813020115566e-07" iyy="9.49149264777591e-06" iyz="-1.51572680457615e-07" izz="2.93905089746507e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0205" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0393"/></geometry>
-      <material name="rl_dg_5_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0009" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_5_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0401" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-      <material name="rl_dg_5_4"><color rgba="0.200 0.200 0.170 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_4_v0.obj"/></geometry>
+      <material name="rl_dg_5_4_v0"><color rgba="0.200 0.200 0.170 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0205" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0104" length="0.0393"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0009" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0401" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0104"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="rl_dg_5_tip">
@@ -723,13 +490,13 @@
       <inertia ixx="3.24447323464583e-07" ixy="2.11907398040965e-12" ixz="1.337493321886e-08" iyy="1.98954959099231e-07" iyz="-3.07311776926212e-11" izz="2.56982145081954e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
-      <material name="rl_dg_5_tip"><color rgba="0.800 0.800 0.800 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_tip_v0.obj"/></geometry>
+      <material name="rl_dg_5_tip_v0"><color rgba="0.800 0.800 0.800 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0045 0 0.0088" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0215 0.0176 0.012"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/rl_dg_5_tip_c0.obj"/></geometry>
     </collision>
   </link>
   <joint name="rj_dg_base" type="fixed">

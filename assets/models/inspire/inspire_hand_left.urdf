@@ -2,8 +2,9 @@
 <!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).
      Joint origins, axes, limits, mimic terms and inertials are the vendor's
      figures, from Inspire RH56 (Unitree), unitreerobotics/xr_teleoperate @d1510db0, assets/inspire_hand/inspire_hand_left.urdf (Apache-2.0).
-     Geometry is egotwin's own: a box or a capsule per link, fitted to the
-     bounds of the vendor's collision mesh. -->
+     Geometry is derived from the vendor's meshes by egotwin's own code: each
+     collision mesh as convex pieces (at most 16 per mesh, 32 vertices each),
+     each visual mesh simplified to at most 200 triangles. -->
 <robot name="inspire_hand_left">
   <link name="L_hand_base_link">
     <inertial>
@@ -12,13 +13,43 @@
       <inertia ixx="0.0001234" ixy="2.1995e-06" ixz="-1.7694e-06" iyy="8.3835e-05" iyz="1.5968e-06" izz="7.7231e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0027 -0.0708 -0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1416 0.0658 0.0494"/></geometry>
-      <material name="L_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_hand_base_link_v0.obj"/></geometry>
+      <material name="L_hand_base_link_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.075 0 0" rpy="3.141592653589793 -1.570792653589793 3.141592653589793"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="L_hand_base_link_v1"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.15 0 0" rpy="3.141592653589793 -1.570792653589793 3.141592653589793"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="L_hand_base_link_v2"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.075 0" rpy="1.5708000000000002 0 0"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="L_hand_base_link_v3"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.15 0" rpy="1.5708000000000002 0 0"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="L_hand_base_link_v4"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="L_hand_base_link_v5"><color rgba="0.000 0.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="L_hand_base_link_v6"><color rgba="0.000 0.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0027 -0.0708 -0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1416 0.0658 0.0494"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_hand_base_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_proximal_base">
@@ -28,13 +59,13 @@
       <inertia ixx="5.5158e-08" ixy="-1.1803e-08" ixz="-4.6743e-09" iyy="8.2164e-08" iyz="-1.3521e-09" izz="6.7434e-08"/>
     </inertial>
     <visual>
-      <origin xyz="0.0042 -0.0006 -0.0055" rpy="1.5707963267948966 0 0"/>
-      <geometry><box size="0.0213 0.0168 0.0154"/></geometry>
-      <material name="L_thumb_proximal_base"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_proximal_base_v0.obj"/></geometry>
+      <material name="L_thumb_proximal_base_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0042 -0.0006 -0.0055" rpy="1.5707963267948966 0 0"/>
-      <geometry><box size="0.0213 0.0168 0.0154"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_proximal_base_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_proximal">
@@ -44,13 +75,13 @@
       <inertia ixx="1.5693e-06" ixy="7.8339e-07" ixz="8.5959e-10" iyy="1.7356e-06" iyz="1.0378e-09" izz="2.787e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0359 -0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
-      <material name="L_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_proximal_v0.obj"/></geometry>
+      <material name="L_thumb_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0359 -0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_intermediate">
@@ -60,31 +91,13 @@
       <inertia ixx="3.6981e-07" ixy="9.8603e-08" ixz="-2.8173e-12" iyy="3.2395e-07" iyz="-2.8028e-12" izz="4.6532e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0077 0.0014 -0.0071" rpy="-1.5374272306196086 -1.540761192094238 -2.4423713699549223"/>
-      <geometry><cylinder radius="0.01" length="0.0214"/></geometry>
-      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0094 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.01"/></geometry>
-      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0149 -0.0065 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.01"/></geometry>
-      <material name="L_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_intermediate_v0.obj"/></geometry>
+      <material name="L_thumb_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0077 0.0014 -0.0071" rpy="-1.5374272306196086 -1.540761192094238 -2.4423713699549223"/>
-      <geometry><cylinder radius="0.01" length="0.0214"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0094 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.01"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0149 -0.0065 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.01"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_distal">
@@ -94,31 +107,13 @@
       <inertia ixx="1.3632e-07" ixy="5.6787e-08" ixz="-9.1939e-11" iyy="1.4052e-07" iyz="1.2145e-10" izz="2.0026e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0088 -0.0043 -0.0057" rpy="1.581892617927059 1.2735601505219651 0.8847802063974524"/>
-      <geometry><cylinder radius="0.0079" length="0.0144"/></geometry>
-      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0032 0.0003 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0079"/></geometry>
-      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0143 -0.0089 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0079"/></geometry>
-      <material name="L_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_distal_v0.obj"/></geometry>
+      <material name="L_thumb_distal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0088 -0.0043 -0.0057" rpy="1.581892617927059 1.2735601505219651 0.8847802063974524"/>
-      <geometry><cylinder radius="0.0079" length="0.0144"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0032 0.0003 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0079"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0143 -0.0089 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0079"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_thumb_distal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_index_proximal">
@@ -128,34 +123,21 @@
       <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.3746e-12" iyy="2.1167e-07" iyz="-1.4773e-11" izz="6.9402e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_index_proximal_v0.obj"/></geometry>
+      <material name="L_index_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_index_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_thumb_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="L_thumb_tip_v0"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
   </link>
   <link name="L_index_intermediate">
     <inertial>
@@ -164,34 +146,21 @@
       <inertia ixx="7.6284e-07" ixy="-8.063e-08" ixz="3.6797e-13" iyy="9.4308e-08" iyz="1.5743e-13" izz="7.8176e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
-      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="L_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_index_intermediate_v0.obj"/></geometry>
+      <material name="L_index_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_index_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_index_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="L_index_tip_v0"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
   </link>
   <link name="L_middle_proximal">
     <inertial>
@@ -200,31 +169,13 @@
       <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.2299e-12" iyy="2.1167e-07" iyz="-1.4484e-11" izz="6.9402e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_middle_proximal_v0.obj"/></geometry>
+      <material name="L_middle_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_middle_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_middle_intermediate">
@@ -234,34 +185,21 @@
       <inertia ixx="9.5823e-07" ixy="-1.1425e-07" ixz="-2.4186e-12" iyy="1.0646e-07" iyz="3.6974e-12" izz="9.8385e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0022 -0.0205 -0.0051" rpy="-1.5691932869030092 1.4724588344635356 -0.06695121485200181"/>
-      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
-      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0008 -0.0419 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0037 0.001 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="L_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_middle_intermediate_v0.obj"/></geometry>
+      <material name="L_middle_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0022 -0.0205 -0.0051" rpy="-1.5691932869030092 1.4724588344635356 -0.06695121485200181"/>
-      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0008 -0.0419 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0037 0.001 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_middle_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_middle_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="L_middle_tip_v0"><color rgba="0.000 0.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <link name="L_ring_proximal">
     <inertial>
@@ -270,31 +208,13 @@
       <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="9.6052e-13" iyy="2.1167e-07" iyz="-1.4124e-11" izz="6.9402e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_ring_proximal_v0.obj"/></geometry>
+      <material name="L_ring_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_ring_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_ring_intermediate">
@@ -304,34 +224,21 @@
       <inertia ixx="7.6285e-07" ixy="-8.0631e-08" ixz="3.3472e-14" iyy="9.4308e-08" iyz="-4.4773e-13" izz="7.8176e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
-      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="L_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_ring_intermediate_v0.obj"/></geometry>
+      <material name="L_ring_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0028 -0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0387"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 -0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_ring_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_ring_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="L_ring_tip_v0"><color rgba="0.000 1.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <link name="L_pinky_proximal">
     <inertial>
@@ -340,31 +247,13 @@
       <inertia ixx="6.6215e-07" ixy="1.8442e-08" ixz="1.0279e-12" iyy="2.1167e-07" iyz="-1.4277e-11" izz="6.9402e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="L_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_pinky_proximal_v0.obj"/></geometry>
+      <material name="L_pinky_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 -0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_pinky_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_pinky_intermediate">
@@ -374,34 +263,21 @@
       <inertia ixx="4.3923e-07" ixy="-4.1355e-08" ixz="1.2263e-12" iyy="7.0315e-08" iyz="3.1311e-12" izz="4.4881e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0031 -0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
-      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0031 -0.0305 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0031 0.0008 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-      <material name="L_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_pinky_intermediate_v0.obj"/></geometry>
+      <material name="L_pinky_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0031 -0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0031 -0.0305 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0031 0.0008 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/L_pinky_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="L_pinky_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="L_pinky_tip_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <joint name="L_thumb_proximal_yaw_joint" type="revolute">
     <origin xyz="-0.01696 -0.0691 0.02045" rpy="-1.570792653621743 -1.570792653589793 3.141592653589793"/>

@@ -2,8 +2,9 @@
 <!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).
      Joint origins, axes, limits, mimic terms and inertials are the vendor's
      figures, from Inspire RH56 (Unitree), unitreerobotics/xr_teleoperate @d1510db0, assets/inspire_hand/inspire_hand_right.urdf (Apache-2.0).
-     Geometry is egotwin's own: a box or a capsule per link, fitted to the
-     bounds of the vendor's collision mesh. -->
+     Geometry is derived from the vendor's meshes by egotwin's own code: each
+     collision mesh as convex pieces (at most 16 per mesh, 32 vertices each),
+     each visual mesh simplified to at most 200 triangles. -->
 <robot name="inspire_hand_right">
   <link name="R_hand_base_link">
     <inertial>
@@ -12,13 +13,43 @@
       <inertia ixx="0.00012281" ixy="2.1711e-06" ixz="1.7709e-06" iyy="8.3832e-05" iyz="-1.6551e-06" izz="7.6663e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0027 -0.0708 0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1416 0.0657 0.0494"/></geometry>
-      <material name="R_hand_base_link"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_hand_base_link_v0.obj"/></geometry>
+      <material name="R_hand_base_link_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.075 0 0" rpy="3.141592653589793 -1.570792653589793 3.141592653589793"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="R_hand_base_link_v1"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.15 0 0" rpy="3.141592653589793 -1.570792653589793 3.141592653589793"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="R_hand_base_link_v2"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.075 0" rpy="1.5708000000000002 0 0"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="R_hand_base_link_v3"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.15 0" rpy="1.5708000000000002 0 0"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="R_hand_base_link_v4"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.004" length="0.15"/></geometry>
+      <material name="R_hand_base_link_v5"><color rgba="0.000 0.000 1.000 1.000"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="R_hand_base_link_v6"><color rgba="0.000 0.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0027 -0.0708 0.0099" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1416 0.0657 0.0494"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_hand_base_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_proximal_base">
@@ -28,13 +59,13 @@
       <inertia ixx="5.816e-08" ixy="1.4539e-08" ixz="4.491e-09" iyy="7.9161e-08" iyz="-1.8727e-09" izz="6.7433e-08"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0044 -0.0001 -0.0058" rpy="0 0 0"/>
-      <geometry><box size="0.0211 0.0172 0.0168"/></geometry>
-      <material name="R_thumb_proximal_base"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_proximal_base_v0.obj"/></geometry>
+      <material name="R_thumb_proximal_base_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0044 -0.0001 -0.0058" rpy="0 0 0"/>
-      <geometry><box size="0.0211 0.0172 0.0168"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_proximal_base_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_proximal">
@@ -44,13 +75,13 @@
       <inertia ixx="1.5686e-06" ixy="-7.8296e-07" ixz="8.9143e-10" iyy="1.7353e-06" iyz="-1.0191e-09" izz="2.786e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0.0359 0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
-      <material name="R_thumb_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_proximal_v0.obj"/></geometry>
+      <material name="R_thumb_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0359 0.0142 -0.008" rpy="3.141592653589793 0 1.5707963267948966"/>
-      <geometry><box size="0.0496 0.0477 0.0194"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_intermediate">
@@ -60,31 +91,13 @@
       <inertia ixx="3.6981e-07" ixy="-9.8581e-08" ixz="-4.7469e-12" iyy="3.2394e-07" iyz="1.0939e-12" izz="4.6531e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0077 -0.0014 -0.007" rpy="-1.4921665555539132 1.5229126497357055 -0.6564614039734481"/>
-      <geometry><cylinder radius="0.0101" length="0.0213"/></geometry>
-      <material name="R_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0005 -0.0093 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0101"/></geometry>
-      <material name="R_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0148 0.0065 -0.007" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0101"/></geometry>
-      <material name="R_thumb_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_intermediate_v0.obj"/></geometry>
+      <material name="R_thumb_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0077 -0.0014 -0.007" rpy="-1.4921665555539132 1.5229126497357055 -0.6564614039734481"/>
-      <geometry><cylinder radius="0.0101" length="0.0213"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0005 -0.0093 -0.0071" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0101"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0148 0.0065 -0.007" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0101"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_distal">
@@ -94,34 +107,21 @@
       <inertia ixx="1.3632e-07" ixy="-5.6788e-08" ixz="-9.2764e-11" iyy="1.4052e-07" iyz="-1.2283e-10" izz="2.0026e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0088 0.0043 -0.0057" rpy="1.5773956698826923 -1.330890676223537 2.260359978447113"/>
-      <geometry><cylinder radius="0.0078" length="0.0145"/></geometry>
-      <material name="R_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0032 -0.0004 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0078"/></geometry>
-      <material name="R_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0144 0.0089 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0078"/></geometry>
-      <material name="R_thumb_distal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_distal_v0.obj"/></geometry>
+      <material name="R_thumb_distal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0088 0.0043 -0.0057" rpy="1.5773956698826923 -1.330890676223537 2.260359978447113"/>
-      <geometry><cylinder radius="0.0078" length="0.0145"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0032 -0.0004 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0078"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0144 0.0089 -0.0057" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0078"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_thumb_distal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_thumb_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="R_thumb_tip_v0"><color rgba="1.000 0.000 0.000 1.000"/></material>
+    </visual>
   </link>
   <link name="R_index_proximal">
     <inertial>
@@ -130,31 +130,13 @@
       <inertia ixx="6.6232e-07" ixy="-1.5775e-08" ixz="1.8515e-12" iyy="2.1146e-07" iyz="-5.0828e-12" izz="6.9398e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0005 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="R_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0005 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0005 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_index_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_index_proximal_v0.obj"/></geometry>
+      <material name="R_index_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0005 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0005 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0005 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_index_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_index_intermediate">
@@ -164,34 +146,21 @@
       <inertia ixx="7.6111e-07" ixy="8.7637e-08" ixz="-3.7751e-13" iyy="9.6076e-08" iyz="9.9444e-13" izz="7.8179e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0018 0.0187 -0.005" rpy="1.2595472079017076 -1.5678675812188503 0.4184138037855216"/>
-      <geometry><cylinder radius="0.0069" length="0.0397"/></geometry>
-      <material name="R_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="-0.0003 0.0384 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="R_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0039 -0.001 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="R_index_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_index_intermediate_v0.obj"/></geometry>
+      <material name="R_index_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0018 0.0187 -0.005" rpy="1.2595472079017076 -1.5678675812188503 0.4184138037855216"/>
-      <geometry><cylinder radius="0.0069" length="0.0397"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.0003 0.0384 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0039 -0.001 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_index_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_index_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="R_index_tip_v0"><color rgba="0.000 1.000 0.000 1.000"/></material>
+    </visual>
   </link>
   <link name="R_middle_proximal">
     <inertial>
@@ -200,31 +169,13 @@
       <inertia ixx="6.6211e-07" ixy="-1.8461e-08" ixz="1.8002e-12" iyy="2.1167e-07" iyz="-6.6808e-12" izz="6.9397e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="R_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_middle_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_middle_proximal_v0.obj"/></geometry>
+      <material name="R_middle_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_middle_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_middle_intermediate">
@@ -234,34 +185,21 @@
       <inertia ixx="9.5822e-07" ixy="1.1425e-07" ixz="-2.4791e-12" iyy="1.0646e-07" iyz="5.9173e-12" izz="9.8384e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0023 0.0205 -0.005" rpy="-1.5762381188017267 -1.4921017624500836 -3.069061645210374"/>
-      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
-      <material name="R_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0008 0.0419 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="R_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0037 -0.001 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-      <material name="R_middle_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_middle_intermediate_v0.obj"/></geometry>
+      <material name="R_middle_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0023 0.0205 -0.005" rpy="-1.5762381188017267 -1.4921017624500836 -3.069061645210374"/>
-      <geometry><cylinder radius="0.0069" length="0.043"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0008 0.0419 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0037 -0.001 -0.0051" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0069"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_middle_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_middle_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="R_middle_tip_v0"><color rgba="0.000 0.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <link name="R_ring_proximal">
     <inertial>
@@ -270,31 +208,13 @@
       <inertia ixx="6.6211e-07" ixy="-1.8461e-08" ixz="1.5793e-12" iyy="2.1167e-07" iyz="-6.6868e-12" izz="6.9397e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="R_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_ring_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_ring_proximal_v0.obj"/></geometry>
+      <material name="R_ring_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_ring_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_ring_intermediate">
@@ -304,34 +224,21 @@
       <inertia ixx="7.6286e-07" ixy="8.0635e-08" ixz="-6.1562e-13" iyy="9.431e-08" iyz="5.8619e-13" izz="7.8177e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0028 0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0386"/></geometry>
-      <material name="R_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 -0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="R_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0028 0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-      <material name="R_ring_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_ring_intermediate_v0.obj"/></geometry>
+      <material name="R_ring_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0028 0.0187 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0073" length="0.0386"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 -0.0007 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0028 0.038 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0073"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_ring_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_ring_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="R_ring_tip_v0"><color rgba="0.000 1.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <link name="R_pinky_proximal">
     <inertial>
@@ -340,31 +247,13 @@
       <inertia ixx="6.6211e-07" ixy="-1.8461e-08" ixz="1.6907e-12" iyy="2.1167e-07" iyz="-6.9334e-12" izz="6.9397e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-      <material name="R_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-      <material name="R_pinky_proximal"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_pinky_proximal_v0.obj"/></geometry>
+      <material name="R_pinky_proximal_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0006 0.013 -0.006" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.0089" length="0.0274"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 -0.0007 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0006 0.0267 -0.006" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0089"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_pinky_proximal_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_pinky_intermediate">
@@ -374,34 +263,21 @@
       <inertia ixx="4.3913e-07" ixy="4.1418e-08" ixz="3.7168e-11" iyy="7.0247e-08" iyz="5.8613e-11" izz="4.4867e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0.0031 0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
-      <material name="R_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0031 -0.0008 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-      <material name="R_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0031 0.0305 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-      <material name="R_pinky_intermediate"><color rgba="1.000 1.000 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_pinky_intermediate_v0.obj"/></geometry>
+      <material name="R_pinky_intermediate_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0031 0.0148 -0.005" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.007" length="0.0312"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0031 -0.0008 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0031 0.0305 -0.005" rpy="0 0 0"/>
-      <geometry><sphere radius="0.007"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/R_pinky_intermediate_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="R_pinky_tip">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.005"/></geometry>
+      <material name="R_pinky_tip_v0"><color rgba="1.000 1.000 1.000 1.000"/></material>
+    </visual>
   </link>
   <joint name="R_thumb_proximal_yaw_joint" type="revolute">
     <origin xyz="-0.01696 -0.0691 -0.02045" rpy="-1.570792653621743 -1.570792653589793 3.141592653589793"/>

@@ -2,8 +2,9 @@
 <!-- egotwin embedded model, written by egotwin-derive-model (docs/models.md).
      Joint origins, axes, limits, mimic terms and inertials are the vendor's
      figures, from Galaxea R1 Pro, Rampantsen/GalaxeaManipSim @3fcaecc9, galaxea_sim/assets/r1_pro/new_robot.urdf (Apache-2.0).
-     Geometry is egotwin's own: a box or a capsule per link, fitted to the
-     bounds of the vendor's collision mesh. -->
+     Geometry is derived from the vendor's meshes by egotwin's own code: each
+     collision mesh as convex pieces (at most 16 per mesh, 32 vertices each),
+     each visual mesh simplified to at most 400 triangles. -->
 <robot name="r1_pro_with_gripper">
   <link name="base_link">
     <inertial>
@@ -12,13 +13,13 @@
       <inertia ixx="1.5812" ixy="-1.0625e-05" ixz="0.053601" iyy="1.4648" iyz="5.7054e-06" izz="2.835"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0643 -0.0024 0.2127" rpy="-0.03749215553164488 0.06482820041281462 -1.5618980825793445"/>
-      <geometry><box size="0.3378 0.314 0.1919"/></geometry>
-      <material name="base_link"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/base_link_v0.obj"/></geometry>
+      <material name="base_link_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0643 -0.0024 0.2127" rpy="-0.03749215553164488 0.06482820041281462 -1.5618980825793445"/>
-      <geometry><box size="0.3378 0.314 0.1919"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/base_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="torso_link1">
@@ -28,31 +29,13 @@
       <inertia ixx="0.10931" ixy="7.7894e-06" ixz="-0.00017473" iyy="0.10736" iyz="0.00013778" izz="0.0081222"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0755" length="0.3739"/></geometry>
-      <material name="torso_link1"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0755"/></geometry>
-      <material name="torso_link1"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.3869" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0755"/></geometry>
-      <material name="torso_link1"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link1_v0.obj"/></geometry>
+      <material name="torso_link1_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0755" length="0.3739"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0755"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.3869" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0755"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="torso_link2">
@@ -62,31 +45,13 @@
       <inertia ixx="0.026081" ixy="-3.3436e-07" ixz="0.00024541" iyy="0.027574" iyz="4.2283e-07" izz="0.0018515"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.077" length="0.271"/></geometry>
-      <material name="torso_link2"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.0145" rpy="0 0 0"/>
-      <geometry><sphere radius="0.077"/></geometry>
-      <material name="torso_link2"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.2855" rpy="0 0 0"/>
-      <geometry><sphere radius="0.077"/></geometry>
-      <material name="torso_link2"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link2_v0.obj"/></geometry>
+      <material name="torso_link2_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.077" length="0.271"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.0145" rpy="0 0 0"/>
-      <geometry><sphere radius="0.077"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.2855" rpy="0 0 0"/>
-      <geometry><sphere radius="0.077"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="torso_link3">
@@ -96,13 +61,13 @@
       <inertia ixx="0.0016099" ixy="3.5899e-07" ixz="2.5497e-07" iyy="0.0023011" iyz="1.367e-05" izz="0.0017027"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.004 0.0311" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.1872 0.1338 0.1256"/></geometry>
-      <material name="torso_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link3_v0.obj"/></geometry>
+      <material name="torso_link3_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.004 0.0311" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.1872 0.1338 0.1256"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="torso_link4">
@@ -112,13 +77,13 @@
       <inertia ixx="0.026836" ixy="1.3048e-05" ixz="-0.00014074" iyy="0.013023" iyz="4.6641e-07" izz="0.021541"/>
     </inertial>
     <visual>
-      <origin xyz="0.0116 0 0.1919" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.4455 0.3484 0.2143"/></geometry>
-      <material name="torso_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link4_v0.obj"/></geometry>
+      <material name="torso_link4_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0116 0 0.1919" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.4455 0.3484 0.2143"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/torso_link4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="zed_link">
@@ -128,13 +93,13 @@
       <inertia ixx="0.010375" ixy="1.8965e-07" ixz="1.3342e-08" iyy="0.014618" iyz="0.00028961" izz="0.012229"/>
     </inertial>
     <visual>
-      <origin xyz="0.06 0.0273 -0.0726" rpy="1.5707963267948966 0 0"/>
-      <geometry><box size="0.201 0.1757 0.1707"/></geometry>
-      <material name="zed_link"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/zed_link_v0.obj"/></geometry>
+      <material name="zed_link_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.06 0.0273 -0.0726" rpy="1.5707963267948966 0 0"/>
-      <geometry><box size="0.201 0.1757 0.1707"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/zed_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_base_link">
@@ -144,13 +109,13 @@
       <inertia ixx="0.0010298" ixy="5.2194e-06" ixz="-1.2182e-07" iyy="0.0014076" iyz="-3.9334e-09" izz="0.0010201"/>
     </inertial>
     <visual>
-      <origin xyz="0.0021 0.0367 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.128 0.1237 0.0735"/></geometry>
-      <material name="left_arm_base_link"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_base_link_v0.obj"/></geometry>
+      <material name="left_arm_base_link_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0021 0.0367 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.128 0.1237 0.0735"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_base_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link1">
@@ -160,13 +125,13 @@
       <inertia ixx="0.00061603" ixy="-1.1635e-06" ixz="-6.9725e-07" iyy="0.00030259" iyz="-6.2894e-07" izz="0.00047136"/>
     </inertial>
     <visual>
-      <origin xyz="0.0005 0.0658 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1317 0.1007 0.049"/></geometry>
-      <material name="left_arm_link1"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link1_v0.obj"/></geometry>
+      <material name="left_arm_link1_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0005 0.0658 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1317 0.1007 0.049"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link2">
@@ -176,13 +141,13 @@
       <inertia ixx="0.00037378" ixy="-7.5909e-07" ixz="2.9042e-06" iyy="0.00033872" iyz="1.2166e-05" izz="0.00032361"/>
     </inertial>
     <visual>
-      <origin xyz="-0.025 0.0004 -0.0192" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.148 0.1148 0.1086"/></geometry>
-      <material name="left_arm_link2"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link2_v0.obj"/></geometry>
+      <material name="left_arm_link2_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.025 0.0004 -0.0192" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.148 0.1148 0.1086"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link3">
@@ -192,31 +157,13 @@
       <inertia ixx="0.00072339" ixy="-3.3477e-06" ixz="-0.00012824" iyy="0.00073856" iyz="-8.3574e-06" izz="0.00037352"/>
     </inertial>
     <visual>
-      <origin xyz="0.0003 0 -0.1052" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0469" length="0.16"/></geometry>
-      <material name="left_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0003 0 -0.1852" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-      <material name="left_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0003 0 -0.0252" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-      <material name="left_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link3_v0.obj"/></geometry>
+      <material name="left_arm_link3_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0003 0 -0.1052" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0469" length="0.16"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0003 0 -0.1852" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0003 0 -0.0252" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link4">
@@ -226,31 +173,13 @@
       <inertia ixx="0.00013884" ixy="7.8394e-08" ixz="3.5926e-06" iyy="0.00019751" iyz="1.4227e-06" izz="0.00010229"/>
     </inertial>
     <visual>
-      <origin xyz="0.0007 -0.0351 -0.0392" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0438" length="0.0629"/></geometry>
-      <material name="left_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0007 -0.0351 -0.0707" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-      <material name="left_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0007 -0.0351 -0.0078" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-      <material name="left_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link4_v0.obj"/></geometry>
+      <material name="left_arm_link4_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0007 -0.0351 -0.0392" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0438" length="0.0629"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0007 -0.0351 -0.0707" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0007 -0.0351 -0.0078" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link5">
@@ -260,31 +189,13 @@
       <inertia ixx="0.00070496" ixy="1.4329e-08" ixz="-2.9036e-09" iyy="0.00067006" iyz="-5.1951e-05" izz="0.00032998"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0005 -0.0783" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041" length="0.1345"/></geometry>
-      <material name="left_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0005 -0.1455" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-      <material name="left_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 -0.0005 -0.011" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-      <material name="left_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link5_v0.obj"/></geometry>
+      <material name="left_arm_link5_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0005 -0.0783" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041" length="0.1345"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0005 -0.1455" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.0005 -0.011" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link5_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link6">
@@ -294,13 +205,13 @@
       <inertia ixx="8.5442e-05" ixy="-1.5351e-07" ixz="8.3797e-07" iyy="8.1186e-05" iyz="-2.1972e-08" izz="8.2736e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0003 0.0243 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0635 0.059 0.0585"/></geometry>
-      <material name="left_arm_link6"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link6_v0.obj"/></geometry>
+      <material name="left_arm_link6_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0003 0.0243 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0635 0.059 0.0585"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link6_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="left_arm_link7">
@@ -310,31 +221,13 @@
       <inertia ixx="4.2564e-05" ixy="-2.1577e-09" ixz="-6.9368e-06" iyy="4.5515e-05" iyz="-1.9389e-09" izz="4.7946e-05"/>
     </inertial>
     <visual>
-      <origin xyz="-0.024 0 -0.0342" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0323" length="0.0501"/></geometry>
-      <material name="left_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="-0.024 0 -0.0592" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0323"/></geometry>
-      <material name="left_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="-0.024 0 -0.0092" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0323"/></geometry>
-      <material name="left_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link7_v0.obj"/></geometry>
+      <material name="left_arm_link7_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.024 0 -0.0342" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0323" length="0.0501"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.024 0 -0.0592" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0323"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.024 0 -0.0092" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0323"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/left_arm_link7_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_base_link">
@@ -344,13 +237,13 @@
       <inertia ixx="0.0010298" ixy="5.2194e-06" ixz="1.2188e-07" iyy="0.0014076" iyz="5.1015e-09" izz="0.0010201"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0021 -0.0367 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.128 0.1237 0.0735"/></geometry>
-      <material name="right_arm_base_link"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_base_link_v0.obj"/></geometry>
+      <material name="right_arm_base_link_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0021 -0.0367 0" rpy="-1.5707963267948966 -1.5707963267948966 0"/>
-      <geometry><box size="0.128 0.1237 0.0735"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_base_link_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link1">
@@ -360,13 +253,13 @@
       <inertia ixx="0.00061603" ixy="-1.1635e-06" ixz="6.9785e-07" iyy="0.00030259" iyz="6.2359e-07" izz="0.00047135"/>
     </inertial>
     <visual>
-      <origin xyz="-0.0005 -0.0658 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1317 0.1007 0.049"/></geometry>
-      <material name="right_arm_link1"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link1_v0.obj"/></geometry>
+      <material name="right_arm_link1_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.0005 -0.0658 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.1317 0.1007 0.049"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link1_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link2">
@@ -376,13 +269,13 @@
       <inertia ixx="0.00038179" ixy="2.6532e-07" ixz="-3.6367e-06" iyy="0.00034188" iyz="-8.4407e-06" izz="0.00032895"/>
     </inertial>
     <visual>
-      <origin xyz="-0.024 -0.0004 -0.0194" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.1483 0.1148 0.1086"/></geometry>
-      <material name="right_arm_link2"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link2_v0.obj"/></geometry>
+      <material name="right_arm_link2_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.024 -0.0004 -0.0194" rpy="0 -1.5707963267948966 0"/>
-      <geometry><box size="0.1483 0.1148 0.1086"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link2_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link3">
@@ -392,31 +285,13 @@
       <inertia ixx="0.00072336" ixy="-3.3628e-06" ixz="-0.00012821" iyy="0.00073854" iyz="-8.3749e-06" izz="0.00037348"/>
     </inertial>
     <visual>
-      <origin xyz="0.0003 0 -0.1052" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0469" length="0.16"/></geometry>
-      <material name="right_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0003 0 -0.1852" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-      <material name="right_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0003 0 -0.0252" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-      <material name="right_arm_link3"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link3_v0.obj"/></geometry>
+      <material name="right_arm_link3_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0003 0 -0.1052" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0469" length="0.16"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0003 0 -0.1852" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0003 0 -0.0252" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0469"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link3_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link4">
@@ -426,31 +301,13 @@
       <inertia ixx="0.00016157" ixy="7.8184e-08" ixz="3.5925e-06" iyy="0.00022024" iyz="1.4211e-06" izz="0.00012683"/>
     </inertial>
     <visual>
-      <origin xyz="0.0007 -0.0351 -0.0392" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0438" length="0.0629"/></geometry>
-      <material name="right_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0007 -0.0351 -0.0707" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-      <material name="right_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0.0007 -0.0351 -0.0078" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-      <material name="right_arm_link4"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link4_v0.obj"/></geometry>
+      <material name="right_arm_link4_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0007 -0.0351 -0.0392" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0438" length="0.0629"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0007 -0.0351 -0.0707" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.0007 -0.0351 -0.0078" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0438"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link4_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link5">
@@ -460,31 +317,13 @@
       <inertia ixx="0.00069134" ixy="1.4191e-08" ixz="3.837e-09" iyy="0.00065644" iyz="5.1952e-05" izz="0.00031157"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.0005 -0.0933" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041" length="0.1045"/></geometry>
-      <material name="right_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0005 -0.1455" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-      <material name="right_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="0 0.0005 -0.041" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-      <material name="right_arm_link5"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link5_v0.obj"/></geometry>
+      <material name="right_arm_link5_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.0005 -0.0933" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041" length="0.1045"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0005 -0.1455" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0.0005 -0.041" rpy="0 0 0"/>
-      <geometry><sphere radius="0.041"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link5_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link6">
@@ -494,13 +333,13 @@
       <inertia ixx="8.5442e-05" ixy="1.5357e-07" ixz="8.3693e-07" iyy="8.1185e-05" iyz="2.2221e-08" izz="8.2736e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0002 -0.0243 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0635 0.059 0.0585"/></geometry>
-      <material name="right_arm_link6"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link6_v0.obj"/></geometry>
+      <material name="right_arm_link6_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0002 -0.0243 0" rpy="1.5707963267948966 0 1.5707963267948966"/>
-      <geometry><box size="0.0635 0.059 0.0585"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link6_c0.obj"/></geometry>
     </collision>
   </link>
   <link name="right_arm_link7">
@@ -510,31 +349,13 @@
       <inertia ixx="7.8535e-05" ixy="-9.5509e-10" ixz="-2.8712e-05" iyy="9.467e-05" iyz="9.104e-11" izz="6.1128e-05"/>
     </inertial>
     <visual>
-      <origin xyz="-0.024 0 -0.0342" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0322" length="0.0501"/></geometry>
-      <material name="right_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="-0.024 0 -0.0593" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0322"/></geometry>
-      <material name="right_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
-    </visual>
-    <visual>
-      <origin xyz="-0.024 0 -0.0091" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0322"/></geometry>
-      <material name="right_arm_link7"><color rgba="0.824 0.824 1.000 1.000"/></material>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link7_v0.obj"/></geometry>
+      <material name="right_arm_link7_v0"><color rgba="0.824 0.824 1.000 1.000"/></material>
     </visual>
     <collision>
-      <origin xyz="-0.024 0 -0.0342" rpy="0 0 -1.5707963267948966"/>
-      <geometry><cylinder radius="0.0322" length="0.0501"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.024 0 -0.0593" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0322"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.024 0 -0.0091" rpy="0 0 0"/>
-      <geometry><sphere radius="0.0322"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/right_arm_link7_c0.obj"/></geometry>
     </collision>
   </link>
   <joint name="torso_joint1" type="revolute">

@@ -82,3 +82,5 @@ endif()
 # Writes assets/models/ from the vendor URDFs (docs/models.md); not installed.
 add_executable(egotwin-derive-model scripts/derive_model.cc scripts/derived_geometry.cc)
 target_link_libraries(egotwin-derive-model PRIVATE egotwin_twin egotwin_render meshoptimizer::meshoptimizer CLI11::CLI11)
+add_executable(egotwin-find-hand-poses scripts/find_hand_poses.cc)
+target_link_libraries(egotwin-find-hand-poses PRIVATE egotwin_twin CLI11::CLI11)

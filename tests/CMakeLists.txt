@@ -46,6 +46,7 @@ add_executable(egotwin_tests
   render/scene_test.cc
   render/skeleton_overlay_test.cc
   replay/cli/cli_test.cc
+  replay/cli/embedded_agreement_test.cc
   replay/cli/cli_replay_test.cc
   replay/log/log_io_test.cc
   replay/dataset/parquet_writer_test.cc

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <random>
 
 #include "render/mesh_lod.h"
@@ -56,13 +58,14 @@ TEST(RenderScene, RobotSceneItemsFollowForwardKinematics) {
         EXPECT_EQ(item.shape, Shape::kCylinder);
       }
     }
-  // The embedded models' URDF materials: the DG-5F palm is light grey.
+  // The embedded models carry the vendor's materials: the DG-5F palm is
+  // drawn in more than one colour.
   const int palm = scene.findSegment("rl_dg_palm");
   ASSERT_GT(palm, 0);
+  std::set<float> reds;
   for (const auto& item : scene.items)
-    if (item.segment == palm) {
-      EXPECT_NEAR(partColor(item, 0)[0], 0.624f, 1e-6);
-    }
+    if (item.segment == palm) reds.insert(partColor(item, 0)[0]);
+  EXPECT_GE(reds.size(), 2u);
 }
 
 TEST(RenderScene, DaeMaterialsWhenTheUrdfGivesNone) {

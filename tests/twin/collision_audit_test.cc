@@ -99,9 +99,15 @@ TEST(CollisionAudit, AWrongMappingDrivingFingersThroughEachOtherIsCaught) {
   bool index_middle = false;
   for (const auto& n : names) index_middle |= n.find("rl_dg_2_") != std::string::npos && n.find("rl_dg_3_") != std::string::npos;
   EXPECT_TRUE(index_middle) << "contacts: " << ::testing::PrintToString(names);
+  // Every contact is of the two fingers (with each other, or a knuckle
+  // housing against the palm).
   for (const auto& d : close) {
     EXPECT_LT(d.distance, 0.0);
-    EXPECT_EQ(audit.kind(d.link_a, d.link_b), PairKind::kFingerFinger);
+    const std::string a = model->link_name[d.link_a], b = model->link_name[d.link_b];
+    EXPECT_TRUE(a.find("rl_dg_2_") != std::string::npos || a.find("rl_dg_3_") != std::string::npos ||
+                b.find("rl_dg_2_") != std::string::npos || b.find("rl_dg_3_") != std::string::npos)
+        << a << " / " << b;
+    EXPECT_NE(audit.kind(d.link_a, d.link_b), PairKind::kHandHand);
   }
 }
 

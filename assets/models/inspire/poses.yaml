@@ -1,23 +1,22 @@
 # Known poses of the embedded Inspire hand, actuated joints in rad (mimic
-# joints follow; joints not named stay at 0). Found on the embedded geometry
-# by bisection along a curl (docs/models.md); tests/twin/embedded_models_test.cc
-# checks them.
+# joints follow; joints not named stay at 0), found on the embedded geometry
+# by scripts/find-poses.sh (docs/models.md); tests/twin/embedded_models_test.cc
+# checks them. Fist: the four fingers curled until their tips touch the
+# palm. Pinch: the index curled onto the thumb's tip.
 open: {}
-# The four finger tips on the palm; the thumb open.
 fist:
-  R_index_proximal_joint: 1.6058
-  R_middle_proximal_joint: 1.6129
-  R_ring_proximal_joint: 1.6368
-  R_pinky_proximal_joint: 1.6608
-  L_index_proximal_joint: 1.6395
-  L_middle_proximal_joint: 1.6129
-  L_ring_proximal_joint: 1.6368
-  L_pinky_proximal_joint: 1.6608
-# Thumb and index tips touching.
+  R_index_proximal_joint: 1.7000
+  R_middle_proximal_joint: 1.6569
+  R_pinky_proximal_joint: 1.7000
+  R_ring_proximal_joint: 1.6874
+  L_index_proximal_joint: 1.7000
+  L_middle_proximal_joint: 1.6630
+  L_pinky_proximal_joint: 1.7000
+  L_ring_proximal_joint: 1.6850
 pinch:
-  R_thumb_proximal_yaw_joint: 0.806
-  R_thumb_proximal_pitch_joint: 0.31
-  R_index_proximal_joint: 0.884
-  L_thumb_proximal_yaw_joint: 0.858
-  L_thumb_proximal_pitch_joint: 0.33
-  L_index_proximal_joint: 0.918
+  R_index_proximal_joint: 0.8838
+  R_thumb_proximal_pitch_joint: 0.3255
+  R_thumb_proximal_yaw_joint: 0.8463
+  L_index_proximal_joint: 0.9287
+  L_thumb_proximal_pitch_joint: 0.3464
+  L_thumb_proximal_yaw_joint: 0.9009

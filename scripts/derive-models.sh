@@ -31,13 +31,15 @@ inspire_cite() {
 }
 # The palms get 48 pieces: their hollows (the DG-5F's thumb cradle, the
 # Inspire's finger roots) hold other links' roots, and 16 pieces fill them;
-# so does the Inspire thumb's proximal link, whose root sits in its base.
+# so does the Inspire thumb's proximal link, whose root sits in its base
+# (the pieces of that root, wholly at x < 12 mm, are left out).
 for side in right left; do
   if [ "$side" = right ]; then dg=rl; ins=R; else dg=ll; ins=L; fi
   "$derive" "$vendor/tesollo_dg5f/dg5f_$side.urdf" --out "$out/dg5f/dg5f_$side.urdf" \
     --model-path "$vendor/tesollo_dg5f" --cite "$(dg5f_cite $side)" --visual-triangles 150 --pieces "${dg}_dg_palm=48"
   "$derive" "$vendor/inspire_rh56_unitree/inspire_hand_$side.urdf" --out "$out/inspire/inspire_hand_$side.urdf" \
-    --cite "$(inspire_cite $side)" --visual-triangles 200 --pieces "${ins}_hand_base_link=48" --pieces "${ins}_thumb_proximal=48"
+    --cite "$(inspire_cite $side)" --visual-triangles 200 --pieces "${ins}_hand_base_link=48" --pieces "${ins}_thumb_proximal=48" \
+    --drop-pieces "${ins}_thumb_proximal:x<0.012"
 done
 
 # Licences and notices: the vendors' own files, and what we changed.

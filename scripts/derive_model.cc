@@ -146,7 +146,17 @@ class GeometryWriter {
       egotwin::derive::PieceOptions options = pieces_;
       if (const auto it = link_pieces.find(link.name); it != link_pieces.end())
         options.decomposition.max_pieces = it->second;
-      const auto derived = egotwin::derive::collisionPieces(*g.mesh, options);
+      auto derived = egotwin::derive::collisionPieces(*g.mesh, options);
+      for (auto [it, end] = drop_pieces.equal_range(link.name); it != end; ++it) {
+        const DropPieces& drop = it->second;
+        derived.erase(std::remove_if(derived.begin(), derived.end(),
+                                     [&](const egotwin::derive::DerivedPiece& p) {
+                                       for (const auto& v : p.vertices)
+                                         if (drop.sign * ((g.X_LG * v)[drop.axis] - drop.value) > 0) return false;
+                                       return true;
+                                     }),
+                      derived.end());
+      }
       for (const auto& piece : derived) {
         objects.push_back({"piece" + std::to_string(objects.size()), piece.vertices, piece.triangles});
         ++tally.pieces;
@@ -170,6 +180,13 @@ class GeometryWriter {
   Tally tally;
   bool verbose = false;
   std::map<std::string, int> link_pieces;  // --pieces LINK=N
+  // --drop-pieces LINK:AXIS<VALUE (sign 1) or AXIS>VALUE (sign -1): pieces
+  // wholly on that side (link frame) are left out.
+  struct DropPieces {
+    int axis;
+    double sign, value;
+  };
+  std::multimap<std::string, DropPieces> drop_pieces;
 
  private:
   std::string meshXml(const std::string& name) const {
@@ -244,7 +261,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(4, 1000));
   app.add_option("--visual-triangles", visual_triangles, "triangles per visual mesh, at most (default: 2000)")
       ->check(CLI::Range(4, 1000000));
-  std::vector<std::string> piece_args;
+  std::vector<std::string> piece_args, drop_piece_args;
+  app.add_option("--drop-pieces", drop_piece_args,
+                 "LINK:AXIS<VALUE or LINK:AXIS>VALUE (AXIS x, y or z of the link frame, VALUE in m): leave out "
+                 "that link's pieces lying wholly on that side (a root inside its parent)");
   app.add_option("--pieces", piece_args, "LINK=N: that link's meshes get N convex pieces each, not --max-pieces");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per link's collision mesh: pieces and how far they stand off");
@@ -258,6 +278,17 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(dir);
     GeometryWriter geometry(dir, subdir, pieces, visual_triangles);
     geometry.verbose = verbose;
+    for (const auto& arg : drop_piece_args) {
+      const auto colon = arg.find(':');
+      if (colon == std::string::npos || arg.size() < colon + 4 || std::string("xyz").find(arg[colon + 1]) == std::string::npos ||
+          (arg[colon + 2] != '<' && arg[colon + 2] != '>'))
+        throw std::runtime_error("--drop-pieces wants LINK:AXIS<VALUE or LINK:AXIS>VALUE, got " + arg);
+      const std::string link = arg.substr(0, colon);
+      if (!d.findLink(link)) throw std::runtime_error("--drop-pieces: no link '" + link + "'");
+      geometry.drop_pieces.emplace(link, GeometryWriter::DropPieces{int(std::string("xyz").find(arg[colon + 1])),
+                                                                    arg[colon + 2] == '<' ? 1.0 : -1.0,
+                                                                    std::stod(arg.substr(colon + 3))});
+    }
     for (const auto& arg : piece_args) {
       const auto eq = arg.find('=');
       const std::string link = arg.substr(0, eq);

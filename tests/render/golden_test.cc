@@ -11,8 +11,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "render/renderer.h"
+#include "twin/hand_poses.h"
 #include "tests/support/egl_support.h"
 #include "tests/support/test_support.h"
 
@@ -129,6 +131,80 @@ TEST_P(Golden, EmbeddedModelInThreePosesMatchesItsPicture) {
   // Rewriting compares nothing: say so rather than pass.
   if (update) GTEST_SKIP() << "EGOTWIN_UPDATE_GOLDEN is set: rewrote the three golden images of " << GetParam()
                            << " in " << goldenDir() << " (compared nothing; review them before committing)";
+}
+
+// The link group a link's pixels count toward: "arm" (the arms' links),
+// "hand" (everything mounted below an arm's last link), "" otherwise.
+std::string linkGroup(const twin::RobotModel& m, int link) {
+  if (m.link_name[link].find("_arm_") != std::string::npos) return "arm";
+  for (int l = m.link_parent[link]; l >= 0; l = m.link_parent[l])
+    if (m.link_name[l].find("arm_link7") != std::string::npos) return "hand";
+  return "";
+}
+
+// Per group, the pixels a render shows of it.
+std::map<std::string, std::vector<bool>> groupMasks(const twin::RobotModel& m, const Scene& scene,
+                                                    const SegmentationImage& seg) {
+  std::map<std::string, std::vector<bool>> out;
+  for (const char* g : {"arm", "hand"}) out[g].assign(seg.data.size(), false);
+  std::vector<std::string> group_of(scene.segment_names.size());
+  for (std::size_t id = 1; id < scene.segment_names.size(); ++id) {
+    const int l = m.findLink(scene.segment_names[id]);
+    if (l >= 0) group_of[id] = linkGroup(m, l);
+  }
+  for (std::size_t i = 0; i < seg.data.size(); ++i) {
+    const std::string& g = group_of.at(seg.data[i]);
+    if (!g.empty()) out[g][i] = true;
+  }
+  return out;
+}
+
+// The embedded models' silhouettes against the vendor models', per link
+// group (arms, hands), in the open, fist and pinch hand poses with the
+// arms forward, from the observer and from beside the right hand.
+TEST_P(Golden, EmbeddedSilhouettesMatchTheVendorModels) {
+  EGOTWIN_REQUIRE_EGL();
+  EGOTWIN_REQUIRE_VENDOR();
+  const auto ours = test::preset(GetParam(), twin::ModelSource::kEmbedded);
+  const auto theirs = test::preset(GetParam(), twin::ModelSource::kVendor);
+  const std::string poses_file =
+      test::assetsDir() + (GetParam() == "r1pro_tesollo" ? "/models/dg5f/poses.yaml" : "/models/inspire/poses.yaml");
+  const auto poses = twin::loadHandPoses(poses_file);
+  Renderer renderer(test::sharedEglContext());
+  RenderPasses seg_only;
+  seg_only.color = seg_only.depth = false;
+  double worst = 1;
+  for (const char* name : {"open", "fist", "pinch"}) {
+    std::vector<std::map<std::string, std::vector<bool>>> masks[2];
+    std::vector<Eigen::Isometry3d> views;
+    for (int k = 0; k < 2; ++k) {
+      const auto& m = k == 0 ? *ours : *theirs;
+      Eigen::VectorXd q = pose(m, 1);
+      twin::applyHandPose(m, twin::findHandPose(poses, name, poses_file), q);
+      m.applyMimic(q);
+      twin::KinematicsData data(m);
+      twin::forwardKinematics(m, q, data);
+      if (k == 0) {
+        const Eigen::Vector3d wrist = data.X_WL[m.linkIndex("right_arm_link7")].translation();
+        views = {lookAt({1.6, -0.9, 1.5}, {0.1, 0, 1.05}), lookAt(wrist + Eigen::Vector3d(0.3, -0.3, 0.2), wrist)};
+      }
+      const Scene scene = robotScene(m, data);
+      for (const auto& X_WC : views)
+        masks[k].push_back(groupMasks(m, scene, renderer.render(scene, observer(), X_WC, seg_only).segmentation));
+    }
+    for (std::size_t v = 0; v < views.size(); ++v)
+      for (const char* g : {"arm", "hand"}) {
+        const auto &a = masks[0][v].at(g), &b = masks[1][v].at(g);
+        std::size_t both = 0, either = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) both += a[i] && b[i], either += a[i] || b[i];
+        if (either < 200) continue;  // the group is (nearly) out of this view
+        const double iou = double(both) / double(either);
+        EXPECT_GE(iou, 0.9) << name << " view " << v << " " << g;
+        RecordProperty(std::string(name) + "_view" + std::to_string(v) + "_" + g + "_iou", std::to_string(iou));
+        worst = std::min(worst, iou);
+      }
+  }
+  RecordProperty("worst_iou", std::to_string(worst));
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, Golden, ::testing::Values("r1pro_tesollo", "r1pro_inspire"),

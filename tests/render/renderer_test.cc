@@ -358,7 +358,12 @@ TEST(Renderer, RobotSceneUploadsEachMeshOnce) {
   Renderer renderer(test::sharedEglContext());
   const int ego = 0;
   ASSERT_EQ(model->cameras[ego].name, "ego");
-  const auto first = renderer.render(scene, model->cameras[ego], cameraPose(*model, data, ego));
+  // At neutral the arms hang out of the ego camera's view; the wrist
+  // cameras see their hands.
+  std::size_t robot_pixels = 0;
+  for (int c = 0; c < static_cast<int>(model->cameras.size()); ++c)
+    for (auto id : renderer.render(scene, model->cameras[c], cameraPose(*model, data, c)).segmentation.data)
+      robot_pixels += c != ego && id > 0;
   const std::size_t uploaded = renderer.stats().meshes_uploaded;
   std::mt19937 rng(5);
   forwardKinematics(*model, test::randomConfiguration(*model, rng, 0.2), data);
@@ -366,9 +371,6 @@ TEST(Renderer, RobotSceneUploadsEachMeshOnce) {
   for (int c = 0; c < static_cast<int>(model->cameras.size()); ++c)
     renderer.render(scene, model->cameras[c], cameraPose(*model, data, c));
   EXPECT_EQ(renderer.stats().meshes_uploaded, uploaded);
-  // The ego camera sees some of the robot (its hands or torso) at neutral.
-  std::size_t robot_pixels = 0;
-  for (auto id : first.segmentation.data) robot_pixels += id > 0;
   EXPECT_GT(robot_pixels, 1000u);
 }
 

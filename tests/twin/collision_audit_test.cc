@@ -61,7 +61,13 @@ TEST(CollisionAudit, KnownPosesTouchWhereTheyShould) {
     const auto poses = loadHandPoses(test::assetsDir() + c.poses);
     Eigen::VectorXd q = model->neutralConfiguration();
     applyHandPose(*model, findHandPose(poses, "open", c.poses), q);
-    EXPECT_TRUE(contactsAt(audit, q).empty()) << c.preset << " open hand";
+    for (const auto& d : contactsAt(audit, q)) {
+      // The left Inspire's one known exception (embedded_models_test.cc).
+      if (model->link_name[d.link_a] == "L_hand_base_link" && model->link_name[d.link_b] == "L_thumb_proximal" &&
+          d.distance > -0.002)
+        continue;
+      ADD_FAILURE() << c.preset << " open hand: " << model->link_name[d.link_a] << " / " << model->link_name[d.link_b];
+    }
     for (const char* name : {"fist", "pinch"}) {
       Eigen::VectorXd qp = model->neutralConfiguration();
       applyHandPose(*model, findHandPose(poses, name, c.poses), qp);

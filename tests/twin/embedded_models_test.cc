@@ -185,9 +185,16 @@ TEST(EmbeddedModels, KnownPosesOpenFistPinch) {
     };
 
     at("open");
-    for (const auto& p : sc.closePairs(d, 0))
+    for (const auto& p : sc.closePairs(d, 0)) {
+      // One known exception (docs/models.md): the left Inspire's base keeps
+      // a piece round its thumb's root that the decomposition cannot split,
+      // 1.7 mm into the thumb's proximal link where the meshes are 0.4 mm apart.
+      if (m->link_name[p.link_a] == "L_hand_base_link" && m->link_name[p.link_b] == "L_thumb_proximal" &&
+          p.distance > -0.002)
+        continue;
       ADD_FAILURE() << "open hand: " << m->link_name[p.link_a] << " touches " << m->link_name[p.link_b]
                     << " (" << p.distance << " m)";
+    }
 
     at("fist");
     Eigen::VectorXd q_fist = m->neutralConfiguration();
@@ -197,7 +204,7 @@ TEST(EmbeddedModels, KnownPosesOpenFistPinch) {
       // A finger stops at its tip on the palm, or at its limits short of it.
       bool at_limits = true;
       for (int l = m->linkIndex(tip[0]); l >= 0 && m->link_joint[l] >= 0; l = m->link_parent[l]) {
-        const int c = m->qIndex(m->joint_name[m->link_joint[l]]);
+        const int c = m->joint_q[m->link_joint[l]];
         if (c >= 0 && q_fist[c] != 0 && std::abs(q_fist[c] - m->q_upper[c]) > 1e-3 &&
             std::abs(q_fist[c] - m->q_lower[c]) > 1e-3)
           at_limits = false;

@@ -17,6 +17,6 @@ pinch:
   R_index_proximal_joint: 0.8838
   R_thumb_proximal_pitch_joint: 0.3255
   R_thumb_proximal_yaw_joint: 0.8463
-  L_index_proximal_joint: 0.9287
+  L_index_proximal_joint: 0.9288
   L_thumb_proximal_pitch_joint: 0.3464
   L_thumb_proximal_yaw_joint: 0.9009

@@ -28,13 +28,14 @@ TOKEN_WIDTH = 32
 # Video against the raw ALOHA frames: H.264, yuv420p (chroma at half
 # resolution), OpenCV's encoder defaults. Bounds set with a margin over what
 # the first 2 s of every bundled log measured (docs/datasets.md), per camera
-# frame on 0..255: the mean abs error, the share of channel values off by
-# more than 64 (the thin, saturated skeleton lines lose their chroma) and the
-# largest single difference. And each decoded frame must lie nearer to its
-# own ALOHA frame than to the frames before and after it.
+# frame on 0..255: the mean abs error and the share of channel values off by
+# more than 64 (the thin, saturated skeleton lines and the robot's small
+# bright details lose their chroma). The largest single difference is
+# reported, not bounded: at half-resolution chroma one channel of a
+# one-pixel detail may come back anywhere in 0..255. And each decoded frame
+# must lie nearer to its own ALOHA frame than to the frames before and after it.
 IMAGE_MEAN_ABS_MAX = 3.0
 IMAGE_OFF_64_MAX = 0.002
-IMAGE_MAX_ABS_MAX = 240
 
 
 class Failures:
@@ -109,7 +110,7 @@ class ImageErrors:
         mean, off, peak = float(diff.mean()), float(np.count_nonzero(diff > 64)) / diff.size, int(diff.max())
         w = self.worst.setdefault(cam, [0.0, 0.0, 0])
         self.worst[cam] = [max(w[0], mean), max(w[1], off), max(w[2], peak)]
-        failures.check(mean <= IMAGE_MEAN_ABS_MAX and off <= IMAGE_OFF_64_MAX and peak <= IMAGE_MAX_ABS_MAX,
+        failures.check(mean <= IMAGE_MEAN_ABS_MAX and off <= IMAGE_OFF_64_MAX,
                        f"{where}: {cam} mean abs error {mean:.3f}, {off:.5f} off by > 64, largest {peak}")
         for j in (k - 1, k + 1):
             # Only where the neighbour itself differs from this frame by more
@@ -125,7 +126,7 @@ class ImageErrors:
             mean, off, peak = self.worst[cam]
             print(f"images {cam}: worst frame mean abs error {mean:.3f} (bound {IMAGE_MEAN_ABS_MAX}), "
                   f"share off by > 64 {off:.5f} (bound {IMAGE_OFF_64_MAX}), "
-                  f"largest difference {peak} (bound {IMAGE_MAX_ABS_MAX})")
+                  f"largest difference {peak}")
 
 
 def check_items(dataset, aloha, info, tolerance_s, failures):

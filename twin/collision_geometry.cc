@@ -333,11 +333,13 @@ void addExactMeshes(const RobotModel& m, CollisionGeometry& g) {
   }
 }
 
-// Per link, a sphere around its pieces; per hand link, its hand's root.
+// Per link, a sphere and a box around its pieces; per hand link, its hand's root.
 void addLinkBounds(const RobotModel& m, CollisionGeometry& g) {
   const int nlinks = static_cast<int>(m.link_name.size());
   g.centre_L.assign(nlinks, Eigen::Vector3d::Zero());
   g.radius.assign(nlinks, 0.0);
+  g.box_centre_L.assign(nlinks, Eigen::Vector3d::Zero());
+  g.box_half_L.assign(nlinks, Eigen::Vector3d::Zero());
   g.hand_root.assign(nlinks, -1);
   for (int l = 0; l < nlinks; ++l) {
     const auto& ps = g.pieces[l];
@@ -349,6 +351,16 @@ void addLinkBounds(const RobotModel& m, CollisionGeometry& g) {
     for (const Piece& p : ps) r = std::max(r, (p.centre_L - c).norm() + p.bound);
     g.centre_L[l] = c;
     g.radius[l] = r;
+    // The pieces' boxes' corners, in the link frame.
+    Eigen::AlignedBox3d box;
+    for (const Piece& p : ps)
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d corner((k & 1 ? 1 : -1) * p.box_half.x(), (k & 2 ? 1 : -1) * p.box_half.y(),
+                                     (k & 4 ? 1 : -1) * p.box_half.z());
+        box.extend(p.X_LG * (p.box_centre + corner));
+      }
+    g.box_centre_L[l] = box.center();
+    g.box_half_L[l] = box.sizes() / 2;
   }
   for (int l = 1; l < nlinks; ++l) {
     if (m.link_mount[l].empty()) continue;

@@ -63,6 +63,9 @@ struct CollisionGeometry {
   std::vector<Eigen::Vector3d> centre_L;
   std::vector<double> radius;
   std::vector<int> hand_root;
+  // Per link: a box around all its pieces, along the link frame's axes
+  // (centre and half extents, m): tighter than the sphere for long links.
+  std::vector<Eigen::Vector3d> box_centre_L, box_half_L;
 };
 
 // Throws what the decomposition or its cache throws.

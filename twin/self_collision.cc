@@ -49,17 +49,35 @@ Posed pose(const Piece& p, const Eigen::Isometry3d& X_WL) {
   return s;
 }
 
-// A lower bound on the distance of two posed pieces (m): the widest gap
-// between their boxes along either box's axes (negative when they overlap).
-double boxGap(const Posed& A, const Posed& B) {
-  const Mat3 R = A.placed.R.transpose() * B.placed.R;
-  const Vec3 t = A.placed.R.transpose() * (B.box - A.box);
+// A lower bound on the distance of two boxes (rotation, centre, half
+// extents; m): the widest gap between them along either box's axes
+// (negative when they overlap).
+double boxGap(const Mat3& Ra, const Vec3& ca, const Vec3& ha, const Mat3& Rb, const Vec3& cb, const Vec3& hb) {
+  const Mat3 R = Ra.transpose() * Rb;
+  const Vec3 t = Ra.transpose() * (cb - ca);
   const Mat3 absR = R.cwiseAbs();
-  const Vec3 &ha = A.piece->box_half, &hb = B.piece->box_half;
   double gap = -kInf;
   for (int i = 0; i < 3; ++i) gap = std::max(gap, std::abs(t[i]) - ha[i] - absR.row(i).dot(hb));
   for (int j = 0; j < 3; ++j) gap = std::max(gap, std::abs(R.col(j).dot(t)) - absR.col(j).dot(ha) - hb[j]);
   return gap;
+}
+
+double boxGap(const Posed& A, const Posed& B) {
+  return boxGap(A.placed.R, A.box, A.piece->box_half, B.placed.R, B.box, B.piece->box_half);
+}
+
+// A link as its pieces' bounds see it: its pose, sphere (world) and box (link frame).
+struct LinkBound {
+  const Eigen::Isometry3d* X_WL = nullptr;
+  Vec3 centre;
+  double radius = 0;
+  Vec3 box_centre, box_half;
+};
+
+// A lower bound on the distance from a ball (world) to a link's box.
+double ballToBoxGap(const Vec3& c, double r, const LinkBound& l) {
+  const Vec3 local = l.X_WL->linear().transpose() * (c - l.X_WL->translation());
+  return ((local - l.box_centre).cwiseAbs() - l.box_half).cwiseMax(0.0).norm() - r;
 }
 
 // A lower bound on two pieces' distance: their bounding spheres' gap, and
@@ -122,6 +140,20 @@ SelfCollision::SelfCollision(std::shared_ptr<const RobotModel> model, const Self
 
 SelfCollision::~SelfCollision() = default;
 
+namespace {
+
+LinkBound linkBoundOf(const CollisionGeometry& g, const KinematicsData& data, int link) {
+  LinkBound b;
+  b.X_WL = &data.X_WL[link];
+  b.centre = data.X_WL[link] * g.centre_L[link];
+  b.radius = g.radius[link];
+  b.box_centre = g.box_centre_L[link];
+  b.box_half = g.box_half_L[link];
+  return b;
+}
+
+}  // namespace
+
 bool SelfCollision::checks(int link_a, int link_b) const {
   const auto key = std::minmax(link_a, link_b);
   return std::binary_search(pairs_.begin(), pairs_.end(), std::pair<int, int>(key.first, key.second));
@@ -138,9 +170,9 @@ namespace {
 // gap exceeds the best distance so far or the cutoff. `lower` gets a lower
 // bound on the distance (the distance itself where it was measured);
 // `slack` (m) lets GJK run on past the cutoff for a better bound.
-bool linkDistance(const std::vector<Posed>& pa, const std::vector<Posed>& pb, const Vec3& centre_a, double radius_a,
-                  const Vec3& centre_b, double radius_b, double cutoff, double slack, LinkPairDistance& out,
-                  double& lower, int& wa, int& wb) {
+bool linkDistance(const std::vector<Posed>& pa, const std::vector<Posed>& pb, const LinkBound& la,
+                  const LinkBound& lb, double cutoff, double slack, LinkPairDistance& out, double& lower, int& wa,
+                  int& wb) {
   Scratch& s = scratch();
   double best = kInf;
   lower = kInf;
@@ -159,20 +191,22 @@ bool linkDistance(const std::vector<Posed>& pa, const std::vector<Posed>& pb, co
     out.p_b = r.pb;
     return true;
   }
-  // Pieces against the other link's sphere first, then the pairs of those left.
+  // Pieces against the other link's sphere and box first, then the pairs of those left.
   s.candidates.clear();
   s.near_a.clear();
   s.near_b.clear();
-  for (std::size_t i = 0; i < pa.size(); ++i) {
-    const double gap = (pa[i].placed.centre - centre_b).norm() - pa[i].piece->bound - radius_b;
-    if (gap > cutoff) lower = std::min(lower, gap);
-    else s.near_a.push_back(static_cast<int>(i));
-  }
-  for (std::size_t j = 0; j < pb.size(); ++j) {
-    const double gap = (pb[j].placed.centre - centre_a).norm() - pb[j].piece->bound - radius_a;
-    if (gap > cutoff) lower = std::min(lower, gap);
-    else s.near_b.push_back(static_cast<int>(j));
-  }
+  auto nearOther = [&](const std::vector<Posed>& ps, const LinkBound& other, std::vector<int>& near) {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Vec3& c = ps[i].placed.centre;
+      const double r = ps[i].piece->bound;
+      double gap = (c - other.centre).norm() - r - other.radius;
+      if (gap <= cutoff) gap = std::max(gap, ballToBoxGap(c, r, other));
+      if (gap > cutoff) lower = std::min(lower, gap);
+      else near.push_back(static_cast<int>(i));
+    }
+  };
+  nearOther(pa, lb, s.near_a);
+  nearOther(pb, la, s.near_b);
   for (int i : s.near_a)
     for (int j : s.near_b) {
       const double gap = pieceGap(pa[i], pb[j], cutoff);
@@ -184,16 +218,20 @@ bool linkDistance(const std::vector<Posed>& pa, const std::vector<Posed>& pb, co
     }
   std::sort(s.candidates.begin(), s.candidates.end());
   bool found = false;
+  Vec3 normal;  // the deepest overlap's so far: the next pairs' depths are first bounded along it
+  bool have_normal = false;
   for (const auto& [gap, ij] : s.candidates) {
     if (gap > std::min(cutoff, best)) {  // and so are all after it
       lower = std::min(lower, gap);
       break;
     }
     const geometry::ShapeDistance r =
-        geometry::shapeDistance(pa[ij.first].placed, pb[ij.second].placed, std::min(cutoff + slack, best), best);
+        geometry::shapeDistance(pa[ij.first].placed, pb[ij.second].placed, std::min(cutoff + slack, best), best,
+                                have_normal ? &normal : nullptr);
     lower = std::min(lower, r.lower);
     if (r.exact && r.distance < best) {
       best = r.distance;
+      if (best < 0 && r.normal.squaredNorm() > 0) normal = r.normal, have_normal = true;
       if (best < cutoff) {
         found = true;
         out.distance = r.distance;
@@ -287,9 +325,8 @@ LinkPairDistance SelfCollision::distance(const KinematicsData& data, int link_a,
   s.begin(impl_->pieces.size());
   const auto& pa = s.pieces(link_a, impl_->pieces.at(link_a), data.X_WL[link_a]);
   const auto& pb = s.pieces(link_b, impl_->pieces.at(link_b), data.X_WL[link_b]);
-  const Impl& im = *impl_;
-  if (linkDistance(pa, pb, data.X_WL[link_a] * im.centre_L[link_a], im.radius[link_a],
-                   data.X_WL[link_b] * im.centre_L[link_b], im.radius[link_b], kInf, 0, d, lower, wa, wb))
+  if (linkDistance(pa, pb, linkBoundOf(*impl_, data, link_a), linkBoundOf(*impl_, data, link_b), kInf, 0, d, lower,
+                   wa, wb))
     settle(data, link_a, link_b, kInf, wa, wb, d);
   d.link_a = link_a;
   d.link_b = link_b;
@@ -361,13 +398,16 @@ void SelfCollision::closePairs(const KinematicsData& data, const std::vector<std
       moved = motion[a] + motion[b];
       if (cache->key[i] - moved > margin) continue;
     }
-    const Vec3 ca = data.X_WL[a] * im.centre_L[a], cb = data.X_WL[b] * im.centre_L[b];
-    const double gap = (ca - cb).norm() - im.radius[a] - im.radius[b];
+    const LinkBound la = linkBoundOf(im, data, a), lb = linkBoundOf(im, data, b);
+    double gap = (la.centre - lb.centre).norm() - la.radius - lb.radius;
+    if (gap <= margin)
+      gap = std::max(gap, boxGap(la.X_WL->linear(), *la.X_WL * la.box_centre, la.box_half, lb.X_WL->linear(),
+                                 *lb.X_WL * lb.box_centre, lb.box_half));
     double lower = gap;
     int wa, wb;
     if (gap <= margin &&
-        linkDistance(s.pieces(a, im.pieces[a], data.X_WL[a]), s.pieces(b, im.pieces[b], data.X_WL[b]), ca,
-                     im.radius[a], cb, im.radius[b], margin, slack, d, lower, wa, wb) &&
+        linkDistance(s.pieces(a, im.pieces[a], data.X_WL[a]), s.pieces(b, im.pieces[b], data.X_WL[b]), la,
+                     lb, margin, slack, d, lower, wa, wb) &&
         settle(data, a, b, margin, wa, wb, d)) {
       d.link_a = a;
       d.link_b = b;

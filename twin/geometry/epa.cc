@@ -23,24 +23,30 @@ struct EpaVertex {
   Vec3 w, a, b;
 };
 
+// Each hull's last support vertex: the next query climbs from it (EPA's
+// directions turn little from one face to the next).
+struct Hints {
+  int a = -1, b = -1;
+};
+
 // A point of the cores' Minkowski difference, farthest along d.
-EpaVertex minkowski(const PlacedShape& A, const PlacedShape& B, const Vec3& d) {
+EpaVertex minkowski(const PlacedShape& A, const PlacedShape& B, const Vec3& d, Hints& h) {
   EpaVertex v;
-  v.a = coreSupport(A, d);
-  v.b = coreSupport(B, -d);
+  v.a = coreSupport(A, d, &h.a);
+  v.b = coreSupport(B, -d, &h.b);
   v.w = v.a - v.b;
   return v;
 }
 
 // Grows a simplex that holds the origin into a tetrahedron that still does
 // (searching along axes and normals), or false when A - B is flat.
-bool encloseOrigin(std::vector<EpaVertex>& s, const PlacedShape& A, const PlacedShape& B) {
+bool encloseOrigin(std::vector<EpaVertex>& s, const PlacedShape& A, const PlacedShape& B, Hints& h) {
   switch (s.size()) {
     case 1:
       for (int axis = 0; axis < 3; ++axis)
         for (double sign : {1.0, -1.0}) {
-          s.push_back(minkowski(A, B, sign * Vec3::Unit(axis)));
-          if ((s[1].w - s[0].w).squaredNorm() > 1e-24 && encloseOrigin(s, A, B)) return true;
+          s.push_back(minkowski(A, B, sign * Vec3::Unit(axis), h));
+          if ((s[1].w - s[0].w).squaredNorm() > 1e-24 && encloseOrigin(s, A, B, h)) return true;
           s.pop_back();
         }
       return false;
@@ -50,8 +56,8 @@ bool encloseOrigin(std::vector<EpaVertex>& s, const PlacedShape& A, const Placed
         const Vec3 p = e.cross(Vec3::Unit(axis));
         if (p.squaredNorm() < 1e-24) continue;
         for (double sign : {1.0, -1.0}) {
-          s.push_back(minkowski(A, B, sign * p));
-          if ((s[2].w - s[0].w).cross(e).squaredNorm() > 1e-30 && encloseOrigin(s, A, B)) return true;
+          s.push_back(minkowski(A, B, sign * p, h));
+          if ((s[2].w - s[0].w).cross(e).squaredNorm() > 1e-30 && encloseOrigin(s, A, B, h)) return true;
           s.pop_back();
         }
       }
@@ -61,8 +67,8 @@ bool encloseOrigin(std::vector<EpaVertex>& s, const PlacedShape& A, const Placed
       const Vec3 n = (s[1].w - s[0].w).cross(s[2].w - s[0].w);
       if (n.squaredNorm() < 1e-30) return false;
       for (double sign : {1.0, -1.0}) {
-        s.push_back(minkowski(A, B, sign * n));
-        if (std::abs((s[3].w - s[0].w).dot(n)) > 1e-21 && encloseOrigin(s, A, B)) return true;
+        s.push_back(minkowski(A, B, sign * n, h));
+        if (std::abs((s[3].w - s[0].w).dot(n)) > 1e-21 && encloseOrigin(s, A, B, h)) return true;
         s.pop_back();
       }
       return false;
@@ -84,7 +90,8 @@ struct Face {
 // The polytope's faces, outward, each with its plane's distance from the origin.
 class Polytope {
  public:
-  Polytope(std::vector<EpaVertex>& verts, std::vector<Face>& faces) : verts_(verts), faces_(faces) {
+  Polytope(std::vector<EpaVertex>& verts, std::vector<Face>& faces, std::vector<std::pair<int, int>>& rim)
+      : verts_(verts), faces_(faces), rim_(rim) {
     faces_.clear();
     inside_ = (verts_[0].w + verts_[1].w + verts_[2].w + verts_[3].w) / 4;
     add(0, 1, 2);
@@ -142,7 +149,7 @@ class Polytope {
  private:
   std::vector<EpaVertex>& verts_;
   std::vector<Face>& faces_;
-  std::vector<std::pair<int, int>> rim_;
+  std::vector<std::pair<int, int>>& rim_;
   Vec3 inside_;
 };
 
@@ -153,20 +160,22 @@ EpaResult epa(const PlacedShape& A, const PlacedShape& B, const Simplex& start) 
   thread_local std::vector<EpaVertex> verts;
   verts.clear();
   for (int i = 0; i < start.n; ++i) verts.push_back({start.w[i], start.a[i], start.b[i]});
-  if (verts.size() < 4 && !encloseOrigin(verts, A, B)) {
+  Hints hints;
+  if (verts.size() < 4 && !encloseOrigin(verts, A, B, hints)) {
     r.ok = true;  // A - B is flat around the origin: touching, no depth
     r.depth = 0;
     r.pa = r.pb = verts[0].a;
     return r;
   }
   thread_local std::vector<Face> faces;
-  Polytope poly(verts, faces);
+  thread_local std::vector<std::pair<int, int>> rim;
+  Polytope poly(verts, faces, rim);
   int best = -1;
   for (int iter = 0; iter < 128; ++iter) {
     best = poly.nearest();
     if (best < 0 || !std::isfinite(faces[best].dist)) return r;
     const Face face = faces[best];
-    const EpaVertex w = minkowski(A, B, face.n);
+    const EpaVertex w = minkowski(A, B, face.n, hints);
     const double reach = w.w.dot(face.n);
     if (reach - face.dist <= kEpaTolerance) break;  // the face is within tolerance of A - B's boundary
     if (!poly.expand(w)) break;

@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+
 #include "twin/geometry/closest_on_segments.h"
 #include "twin/geometry/epa.h"
 #include "twin/geometry/gjk.h"
@@ -39,10 +41,20 @@ ShapeDistance roundDistance(const PlacedShape& A, const PlacedShape& B) {
 
 }  // namespace
 
-ShapeDistance shapeDistance(const PlacedShape& A, const PlacedShape& B, double threshold, double cap) {
+ShapeDistance shapeDistance(const PlacedShape& A, const PlacedShape& B, double threshold, double cap,
+                            const Eigen::Vector3d* probe) {
   if (isRound(A.shape->kind) && isRound(B.shape->kind)) return roundDistance(A, B);
   ShapeDistance r;
   const double ra = A.margin, rb = B.margin;
+  // Along any unit u, A - B reaches h_A(u) + h_B(-u): the signed distance
+  // is at least minus that (the depth at most that).
+  if (probe && cap < 0) {
+    const double reach = (fullSupport(A, *probe) - fullSupport(B, -*probe)).dot(*probe);
+    if (-reach > std::min(cap, threshold)) {
+      r.lower = -reach;
+      return r;
+    }
+  }
   const GjkResult g = gjk(A, B, threshold + ra + rb);
   if (g.beyond) {
     r.lower = g.lower - ra - rb;
@@ -82,6 +94,7 @@ ShapeDistance shapeDistance(const PlacedShape& A, const PlacedShape& B, double t
   // (the boundary of M + ball(r) is M's own pushed out by r).
   r.exact = true;
   r.distance = r.lower = -(e.depth + ra + rb);
+  r.normal = e.normal;
   r.pa = e.pa + e.normal * ra;
   r.pb = e.pb - e.normal * rb;
   return r;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "replay/log/assets.h"
@@ -336,6 +337,8 @@ struct ServeArgs {
   int workers = 1;
   double watchdog_ms = 250;
   std::size_t max_body = 1 << 20;
+  int max_streams = 100;
+  double header_timeout_ms = 2000;
 };
 
 // Serves until SIGTERM or SIGINT, then stops accepting and lets running
@@ -349,6 +352,15 @@ int runServe(const ServeArgs& a) {
   o.workers = a.workers;
   o.watchdog_s = a.watchdog_ms / 1000;
   o.max_body_bytes = a.max_body;
+  o.max_streams = a.max_streams;
+  o.header_timeout_s = a.header_timeout_ms / 1000;
+  // Every connection is a descriptor (two for a stream): the soft limit
+  // raised to the hard one, so hundreds of idle clients do not exhaust it.
+  rlimit files{};
+  if (getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &files);
+  }
   // Blocked before any thread starts, so only sigwait below sees them.
   sigset_t signals;
   sigemptyset(&signals);
@@ -597,6 +609,13 @@ void addServeCommand(CLI::App& app, Invocation& inv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   serve_cmd->add_option("--max-body", serve.max_body, "largest request body and stream message (bytes)")
+      ->capture_default_str();
+  serve_cmd->add_option("--max-streams", serve.max_streams, "open streams at most; beyond, an upgrade gets 503")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve_cmd->add_option("--header-timeout-ms", serve.header_timeout_ms,
+                        "a connection whose request head is not whole this long after it opened is dropped (ms)")
+      ->check(CLI::Range(1.0, 60000.0))
       ->capture_default_str();
   serve_cmd->callback([&inv] { inv.command = [&inv] { return runServe(inv.serve); }; });
 }

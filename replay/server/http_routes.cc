@@ -136,6 +136,7 @@ std::vector<FormPart> formParts(const std::string& content_type, const std::stri
 
 const Server::Impl::Route Server::Impl::kRoutes[] = {
     {"GET", "/v1/health", &Impl::health},
+    {"GET", "/v1/openapi.json", &Impl::openapi},
     {"GET", "/metrics", &Impl::metrics},
     {"GET", "/v1/robots", &Impl::robots},
     {"GET", "/v1/jobs", &Impl::listJobs},
@@ -150,6 +151,10 @@ HttpResponse Server::Impl::health(const HttpRequest&) {
   for (const auto& [state, n] : jobs->countByState()) j["jobs"][state] = n;
   return jsonResponse(200, j);
 }
+
+extern const char* const kOpenApiJson;  // openapi.cc, generated from openapi.json
+
+HttpResponse Server::Impl::openapi(const HttpRequest&) { return textResponse(200, kOpenApiJson, "application/json"); }
 
 HttpResponse Server::Impl::metrics(const HttpRequest&) {
   std::ostringstream o;
@@ -178,6 +183,19 @@ HttpResponse Server::Impl::metrics(const HttpRequest&) {
     << "# HELP egotwin_stream_latency_seconds_sum Receipt-to-answer time of answered samples, summed.\n"
     << "# TYPE egotwin_stream_latency_seconds_sum counter\negotwin_stream_latency_seconds_sum "
     << latency_sum_s.load() << "\n";
+  if (front) {
+    const FrontDoorCounters& c = front->counters();
+    o << "# HELP egotwin_connections_accepted_total Connections the front door accepted.\n"
+      << "# TYPE egotwin_connections_accepted_total counter\negotwin_connections_accepted_total " << c.accepted << "\n"
+      << "# HELP egotwin_connections_open Connections open at the front door (streams included).\n"
+      << "# TYPE egotwin_connections_open gauge\negotwin_connections_open " << c.open_connections << "\n"
+      << "# HELP egotwin_connections_dropped_slow_total Connections dropped with their request still incomplete "
+         "at its timeout.\n"
+      << "# TYPE egotwin_connections_dropped_slow_total counter\negotwin_connections_dropped_slow_total "
+      << c.dropped_slow << "\n"
+      << "# HELP egotwin_streams_refused_total Stream upgrades refused at the stream cap.\n"
+      << "# TYPE egotwin_streams_refused_total counter\negotwin_streams_refused_total " << c.refused_streams << "\n";
+  }
   return textResponse(200, o.str(), "text/plain; version=0.0.4");
 }
 

@@ -1,5 +1,7 @@
 // The GUI-less server: batch jobs over HTTP/JSON and live teleop over a
-// WebSocket, on CivetWeb.
+// WebSocket, on CivetWeb behind an event-driven front door
+// (replay/server/front_door.h) that holds each connection until its
+// request is whole, answers the probes and caps the streams.
 //
 // Ports: in  HTTP requests (/v1/jobs, /v1/robots, /v1/health, /metrics),
 //            WebSocket /v1/stream messages (open, sample);
@@ -28,7 +30,9 @@ struct ServerOptions {
   int workers = 1;                        // job threads
   std::size_t max_body_bytes = 1 << 20;   // larger requests get 413
   double watchdog_s = 0.25;               // a stream silent this long holds its last safe targets
-  int http_threads = 32;                  // CivetWeb's connection threads (each stream holds one)
+  int http_threads = 32;                  // CivetWeb's threads for plain requests
+  int max_streams = 100;                  // open streams (each holds a thread of its own); beyond: 503
+  double header_timeout_s = 2;            // a request head not whole by then: dropped
 };
 
 class Server {

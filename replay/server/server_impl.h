@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "replay/server/front_door.h"
 #include "replay/server/jobs.h"
 #include "replay/server/server.h"
 #include "replay/server/stream_session.h"
@@ -67,6 +68,7 @@ struct Server::Impl {
   ServerOptions options;
   std::unique_ptr<JobRunner> jobs;
   mg_context* ctx = nullptr;
+  std::unique_ptr<FrontDoor> front;
   int port = 0;
   std::mutex rigs_mutex;
   std::map<std::string, std::shared_ptr<const StreamRig>> rigs;  // by robot + "|" + mapping
@@ -85,6 +87,7 @@ struct Server::Impl {
   static const Route kRoutes[];
 
   HttpResponse health(const HttpRequest&);
+  HttpResponse openapi(const HttpRequest&);
   HttpResponse metrics(const HttpRequest&);
   HttpResponse robots(const HttpRequest&);
   HttpResponse listJobs(const HttpRequest&);
@@ -94,6 +97,8 @@ struct Server::Impl {
   HttpResponse getArtifact(const HttpRequest&);
 
   bool authorized(const mg_connection* conn) const;
+  // /readyz: job workers there and the state folder writable.
+  bool ready(std::string& why) const;
   int handleHttp(mg_connection* conn);
   void send(mg_connection* conn, const HttpResponse& r);
 

@@ -129,6 +129,12 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME HouseLayout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layout.py ${PROJECT_SOURCE_DIR})
 
+# The server under abuse: 500 half-open connections and 100 idle streams
+# held while /healthz and job submissions are timed (p99 within 200 ms).
+add_test(NAME ServerUnderAbuse COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/abuse_check.py
+  $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS} logs/synthetic_boxing.jsonl)
+set_tests_properties(ServerUnderAbuse PROPERTIES TIMEOUT 300)
+
 # The real LeRobot reads our exports (tests/python/, docs/datasets.md): the
 # first 2 s of every bundled log exported once (the fixture), then read by
 # lerobot 0.3.3 (v2.1) and lerobot 0.6.1 (v3.0) against the ALOHA export.

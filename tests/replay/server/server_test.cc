@@ -445,6 +445,42 @@ TEST_F(ServerTest, StaysHealthyAfterAThousandMalformedRequests) {
   EXPECT_EQ(curl(s.url("/v1/health")).status, 200);
 }
 
+// What the front door (replay/server/front_door.h) answers itself, and what
+// it refuses before CivetWeb sees a byte.
+TEST_F(ServerTest, FrontDoorAnswersProbesAndRefusesWhatItCannotTake) {
+  ServerProcess s(dir_.path(), serveArgs("--workers 0 --max-body 4096"));
+  ASSERT_GT(s.port(), 0) << s.output();
+  EXPECT_EQ(curl(s.url("/healthz")).j()["status"], "alive");
+  // No workers: not ready, saying why.
+  const Reply not_ready = curl(s.url("/readyz"));
+  EXPECT_EQ(not_ready.status, 503);
+  EXPECT_NE(not_ready.j()["why"].get<std::string>().find("--workers 0"), std::string::npos) << not_ready.body;
+  EXPECT_EQ(curl(s.url("/healthz"), "-X POST").status, 405);
+  // Bodies over the limit by Content-Length, chunked bodies, heads over 16 KiB.
+  const std::string big = dir_.write("big.json", std::string(5000, ' '));
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-X POST --data-binary @" + quote(big)).status, 413);
+  EXPECT_EQ(curl(s.url("/v1/jobs"), "-X POST -H 'Transfer-Encoding: chunked' --data-binary @" + quote(big)).status,
+            411);
+  EXPECT_EQ(curl(s.url("/v1/health"), "-H 'X-Long: " + std::string(17000, 'a') + "'").status, 431);
+  // The OpenAPI description names every route the server answers.
+  const json spec = curl(s.url("/v1/openapi.json")).j();
+  EXPECT_EQ(spec["openapi"], "3.0.3");
+  for (const char* path : {"/healthz", "/readyz", "/v1/openapi.json", "/v1/health", "/metrics", "/v1/robots",
+                           "/v1/jobs", "/v1/jobs/{id}", "/v1/jobs/{id}/artifacts/{path}", "/v1/stream"})
+    EXPECT_TRUE(spec["paths"].contains(path)) << path;
+  // Kept-alive requests each get their answer (one per connection).
+  std::string out;
+  test::run("curl -s -m 10 -o /dev/null -o /dev/null -w '%{http_code}\\n' " + quote(s.url("/v1/health")) + " " +
+                quote(s.url("/healthz")),
+            out);
+  EXPECT_EQ(out, "200\n200\n");
+  // With workers, ready; the counters are in /metrics.
+  ServerProcess ready(dir_.path(), serveArgs("--workers 1"));
+  ASSERT_GT(ready.port(), 0) << ready.output();
+  EXPECT_EQ(curl(ready.url("/readyz")).status, 200);
+  EXPECT_NE(curl(ready.url("/metrics")).body.find("egotwin_connections_dropped_slow_total 0"), std::string::npos);
+}
+
 // The stream: tests/support/stream_client.py's modes.
 class StreamTest : public ServerTest {
  protected:

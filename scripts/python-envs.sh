@@ -5,10 +5,14 @@
 #   BUILD_DIR/venvs/lerobot      Python 3.12, lerobot 0.6.1 (LeRobot v3.0)
 #   BUILD_DIR/venvs/lerobot-v21  Python 3.11, lerobot 0.3.3 (LeRobot v2.1, what openpi reads)
 #
-# and the one the package's tests run in (tests/python/test_package.py):
+# the one the package's tests run in (tests/python/test_package.py):
 #
 #   BUILD_DIR/venvs/egotwin      python3, the egotwin package (`pip install .`)
 #                                from BUILD_DIR's own build, and pytest
+#
+# and the server's API fuzzing (tests/replay/server/schemathesis_check.py):
+#
+#   BUILD_DIR/venvs/api-tests    python3, schemathesis
 #
 # Usage: scripts/python-envs.sh BUILD_DIR
 # Idempotent: each venv holds a marker with the list it was built from and is
@@ -136,8 +140,28 @@ package_env() {
   echo "python-envs: egotwin package installed in $((SECONDS - start)) s"
 }
 
+# tool_env NAME PACKAGES...: a venv of python3 with PACKAGES, rebuilt when the list changes.
+tool_env() {
+  local name="$1"
+  shift
+  local dir="$venvs/$name" spec="python3; $*"
+  if [[ -f "$dir/.egotwin-env" && "$(cat "$dir/.egotwin-env")" == "$spec" ]]; then
+    echo "python-envs: $name is up to date ($dir)"
+    return 0
+  fi
+  rm -rf "$dir"
+  if ! { python3 -m venv "$dir" && "$dir/bin/pip" install -q "$@"; }; then
+    echo "python-envs: building $name failed; removed $dir" >&2
+    rm -rf "$dir"
+    return 1
+  fi
+  echo "$spec" > "$dir/.egotwin-env"
+  echo "python-envs: $name built ($*)"
+}
+
 start=$SECONDS
 status=0
+tool_env api-tests "schemathesis==4.32.5" || status=1
 package_env || { echo "python-envs: installing the egotwin package failed" >&2; status=1; }
 make_env lerobot 3.12 install_over_torch 0.6.1 "${lerobot_v30[@]}" || status=1
 make_env lerobot-v21 3.11 install_pinned "${lerobot_v21[@]}" || status=1

@@ -134,6 +134,14 @@ add_test(NAME HouseLayout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/sc
 add_test(NAME ServerUnderAbuse COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/abuse_check.py
   $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS} logs/synthetic_boxing.jsonl)
 set_tests_properties(ServerUnderAbuse PROPERTIES TIMEOUT 300)
+# The HTTP API fuzzed from its own OpenAPI description (schemathesis, in the
+# venv scripts/python-envs.sh makes; skips, saying why, without it).
+set(EGOTWIN_SCHEMATHESIS "${PROJECT_BINARY_DIR}/venvs/api-tests/bin/schemathesis" CACHE FILEPATH
+  "schemathesis, for the server's OpenAPI fuzzing test")
+add_test(NAME ServerApiFuzzedFromOpenApi COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/schemathesis_check.py ${EGOTWIN_SCHEMATHESIS} $<TARGET_FILE:egotwin>
+  ${PROJECT_SOURCE_DIR}/replay/server/openapi.json --log ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
+set_tests_properties(ServerApiFuzzedFromOpenApi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
 
 # The real LeRobot reads our exports (tests/python/, docs/datasets.md): the
 # first 2 s of every bundled log exported once (the fixture), then read by

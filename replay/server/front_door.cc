@@ -59,6 +59,7 @@ const char* reason(int status) {
     case 405: return "Method Not Allowed";
     case 411: return "Length Required";
     case 413: return "Payload Too Large";
+    case 426: return "Upgrade Required";
     case 431: return "Request Header Fields Too Large";
     case 502: return "Bad Gateway";
     case 503: return "Service Unavailable";
@@ -67,7 +68,8 @@ const char* reason(int status) {
 }
 
 std::string reply(int status, const nlohmann::json& body, bool head_only = false) {
-  const std::string b = body.dump();
+  // Bytes of the request quoted in a message may not be UTF-8: replaced, never thrown on.
+  const std::string b = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string r = "HTTP/1.1 " + std::to_string(status) + " " + reason(status) +
                   "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(b.size()) +
                   "\r\nCache-Control: no-store\r\nConnection: close\r\n";
@@ -99,6 +101,9 @@ bool parseHead(const std::string& text, Head& h) {
   h.method = line.substr(0, s1);
   h.target = line.substr(s1 + 1, s2 - s1 - 1);
   if (line.compare(s2 + 1, 7, "HTTP/1.") != 0 || h.method.empty() || h.target.empty()) return false;
+  // The target is visible ASCII (RFC 9112, 3.2); anything else is percent-encoded.
+  for (char ch : h.target)
+    if (ch < 0x21 || ch > 0x7e) return false;
   h.path = h.target.substr(0, h.target.find('?'));
   while (at != std::string::npos && at + 2 < text.size()) {
     const std::size_t next = text.find("\r\n", at + 2);
@@ -107,9 +112,32 @@ bool parseHead(const std::string& text, Head& h) {
     if (field.empty()) break;
     const auto colon = field.find(':');
     if (colon == std::string::npos || colon == 0) return false;
-    h.headers.emplace_back(lower(field.substr(0, colon)), trim(field.substr(colon + 1)));
+    // Names are tokens; values hold no control bytes but tabs (RFC 9110, 5.1 and 5.5).
+    static const std::string kTokenPunct = "!#$%&'*+-.^_`|~";
+    for (std::size_t i = 0; i < colon; ++i) {
+      const unsigned char ch = static_cast<unsigned char>(field[i]);
+      if (!std::isalnum(ch) && kTokenPunct.find(static_cast<char>(ch)) == std::string::npos) return false;
+    }
+    std::string value = trim(field.substr(colon + 1));
+    for (char& ch : value) {
+      if (ch == '\t') ch = ' ';  // CivetWeb refuses tabs inside values
+      else if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) return false;
+    }
+    h.headers.emplace_back(lower(field.substr(0, colon)), value);
   }
   return true;
+}
+
+// The head as the backend gets it: the request line, the fields as parsed
+// (tabs in values made spaces), and for plain requests "Connection: close"
+// in place of the client's connection fields.
+std::string forwardedHead(const std::string& raw, const Head& h, bool stream) {
+  std::string head = raw.substr(0, raw.find("\r\n") + 2);
+  for (const auto& [name, value] : h.headers) {
+    if (!stream && (name == "connection" || name == "keep-alive" || name == "proxy-connection")) continue;
+    head += name + ": " + value + "\r\n";
+  }
+  return head + (stream ? "\r\n" : "Connection: close\r\n\r\n");
 }
 
 }  // namespace
@@ -354,7 +382,7 @@ void FrontDoor::Impl::onClientData(Conn& c) {
       return answer(c, 431, {{"error", "request head over " + std::to_string(options.max_head_bytes) + " bytes"}});
     Head h;
     if (!parseHead(c.from_client.substr(0, end + 4), h))
-      return answer(c, 400, {{"error", "malformed request head (not HTTP/1.x)"}});
+      return answer(c, 400, {{"error", "malformed request head (not HTTP/1.x, or a header that is not name: value)"}});
     return dispatch(c, h);
   }
   // The body.
@@ -381,9 +409,11 @@ void FrontDoor::Impl::dispatch(Conn& c, const Head& h) {
     }
     ++counters.open_streams;
     c.stream = true;
-    c.request_bytes = head_len;
+    c.from_client = forwardedHead(c.from_client, h, true) + c.from_client.substr(head_len);
     return connectBackend(c);
   }
+  if (h.path == options.stream_path)
+    return answer(c, 426, {{"error", h.path + " is a WebSocket: send an upgrade (Upgrade: websocket)"}});
   if (h.find("transfer-encoding"))
     return answer(c, 411, {{"error", "send the body with Content-Length (chunked request bodies are not taken)"}});
   std::size_t body = 0;
@@ -395,13 +425,8 @@ void FrontDoor::Impl::dispatch(Conn& c, const Head& h) {
       return answer(c, 413, {{"error", "request body of " + *cl + " bytes is over the limit of " +
                                            std::to_string(options.max_body_bytes)}});
   }
-  // One request per connection: the head again with "Connection: close".
-  std::string head = c.from_client.substr(0, c.from_client.find("\r\n") + 2);
-  for (const auto& [name, value] : h.headers) {
-    if (name == "connection" || name == "keep-alive" || name == "proxy-connection") continue;
-    head += name + ": " + value + "\r\n";
-  }
-  head += "Connection: close\r\n\r\n";
+  // One request per connection: "Connection: close".
+  const std::string head = forwardedHead(c.from_client, h, false);
   c.from_client = head + c.from_client.substr(head_len);
   c.request_bytes = head.size() + body;
   c.phase = Phase::kBody;

@@ -24,7 +24,11 @@ HttpResponse textResponse(int status, std::string body, std::string content_type
   r.content_type = std::move(content_type);
   return r;
 }
-HttpResponse jsonResponse(int status, const json& j) { return textResponse(status, j.dump() + "\n", "application/json"); }
+// Request bytes quoted in a message (a path, a field name) may not be UTF-8:
+// replaced by U+FFFD rather than thrown on.
+HttpResponse jsonResponse(int status, const json& j) {
+  return textResponse(status, j.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", "application/json");
+}
 HttpResponse errorResponse(int status, const std::string& why) { return jsonResponse(status, {{"error", why}}); }
 
 namespace {

@@ -363,7 +363,7 @@ nlohmann::json JobRunner::view(const Job& job) const {
 void JobRunner::persist(const Job& job) const {
   nlohmann::json j = view(job);
   j["request"] = job.request;
-  twin::writeFileAtomically((fs::path(options_.state_dir) / "jobs" / (job.id + ".json")).string(), j.dump(2) + "\n");
+  twin::writeFileAtomically((fs::path(options_.state_dir) / "jobs" / (job.id + ".json")).string(), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 nlohmann::json JobRunner::submit(const nlohmann::json& request) {

@@ -34,7 +34,7 @@ std::shared_ptr<const StreamRig> Server::Impl::rig(const std::string& robot, con
 }
 
 void Server::Impl::sendText(StreamConnection& s, const json& j) {
-  const std::string text = j.dump();
+  const std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   mg_websocket_write(s.conn, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size());
 }
 

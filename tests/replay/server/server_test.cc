@@ -474,6 +474,17 @@ TEST_F(ServerTest, FrontDoorAnswersProbesAndRefusesWhatItCannotTake) {
                 quote(s.url("/healthz")),
             out);
   EXPECT_EQ(out, "200\n200\n");
+  // Request bytes that are not UTF-8, quoted back in a message, are replaced
+  // (they once threw out of the JSON writer and ended the server); raw
+  // non-ASCII bytes in a target are refused by the door.
+  const Reply odd = curl(s.url("/v1/jobs/%c3%28x"));
+  EXPECT_EQ(odd.status, 404);
+  EXPECT_NO_THROW(odd.j()) << odd.body;
+  test::run("printf 'GET /v1/jobs/\\303( HTTP/1.1\\r\\n\\r\\n' | curl -s -m 5 telnet://127.0.0.1:" +
+                std::to_string(s.port()),
+            out);
+  EXPECT_EQ(out.rfind("HTTP/1.1 400", 0), 0u) << out;
+  EXPECT_EQ(curl(s.url("/healthz")).status, 200);
   // With workers, ready; the counters are in /metrics.
   ServerProcess ready(dir_.path(), serveArgs("--workers 1"));
   ASSERT_GT(ready.port(), 0) << ready.output();

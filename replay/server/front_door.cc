@@ -22,6 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "replay/server/http_parse.h"
+
 namespace egotwin::replay {
 
 namespace {
@@ -45,12 +47,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t");
-  return s.substr(a, b - a + 1);
-}
 
 const char* reason(int status) {
   switch (status) {
@@ -81,57 +77,10 @@ std::string reply(int status, const nlohmann::json& body, bool head_only = false
 
 void setNonBlocking(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK); }
 
-// A request head, as far as the front door reads it.
-struct Head {
-  std::string method, target, path;
-  std::vector<std::pair<std::string, std::string>> headers;  // names lower-case
-  const std::string* find(const std::string& name) const {
-    for (const auto& [n, v] : headers)
-      if (n == name) return &v;
-    return nullptr;
-  }
-};
-
-// False when the head is not HTTP/1.x.
-bool parseHead(const std::string& text, Head& h) {
-  std::size_t at = text.find("\r\n");
-  const std::string line = text.substr(0, at);
-  const auto s1 = line.find(' '), s2 = line.rfind(' ');
-  if (s1 == std::string::npos || s2 == s1) return false;
-  h.method = line.substr(0, s1);
-  h.target = line.substr(s1 + 1, s2 - s1 - 1);
-  if (line.compare(s2 + 1, 7, "HTTP/1.") != 0 || h.method.empty() || h.target.empty()) return false;
-  // The target is visible ASCII (RFC 9112, 3.2); anything else is percent-encoded.
-  for (char ch : h.target)
-    if (ch < 0x21 || ch > 0x7e) return false;
-  h.path = h.target.substr(0, h.target.find('?'));
-  while (at != std::string::npos && at + 2 < text.size()) {
-    const std::size_t next = text.find("\r\n", at + 2);
-    const std::string field = text.substr(at + 2, next == std::string::npos ? std::string::npos : next - at - 2);
-    at = next;
-    if (field.empty()) break;
-    const auto colon = field.find(':');
-    if (colon == std::string::npos || colon == 0) return false;
-    // Names are tokens; values hold no control bytes but tabs (RFC 9110, 5.1 and 5.5).
-    static const std::string kTokenPunct = "!#$%&'*+-.^_`|~";
-    for (std::size_t i = 0; i < colon; ++i) {
-      const unsigned char ch = static_cast<unsigned char>(field[i]);
-      if (!std::isalnum(ch) && kTokenPunct.find(static_cast<char>(ch)) == std::string::npos) return false;
-    }
-    std::string value = trim(field.substr(colon + 1));
-    for (char& ch : value) {
-      if (ch == '\t') ch = ' ';  // CivetWeb refuses tabs inside values
-      else if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) return false;
-    }
-    h.headers.emplace_back(lower(field.substr(0, colon)), value);
-  }
-  return true;
-}
-
 // The head as the backend gets it: the request line, the fields as parsed
 // (tabs in values made spaces), and for plain requests "Connection: close"
 // in place of the client's connection fields.
-std::string forwardedHead(const std::string& raw, const Head& h, bool stream) {
+std::string forwardedHead(const std::string& raw, const RequestHead& h, bool stream) {
   std::string head = raw.substr(0, raw.find("\r\n") + 2);
   for (const auto& [name, value] : h.headers) {
     if (!stream && (name == "connection" || name == "keep-alive" || name == "proxy-connection")) continue;
@@ -172,7 +121,7 @@ struct FrontDoor::Impl {
   void accept();
   void onEvent(Endpoint& e, std::uint32_t events);
   void onClientData(Conn& c);
-  void dispatch(Conn& c, const Head& h);
+  void dispatch(Conn& c, const RequestHead& h);
   void answer(Conn& c, int status, const nlohmann::json& body, bool head_only = false);
   void connectBackend(Conn& c);
   bool flush(int fd, std::string& pending);
@@ -380,8 +329,8 @@ void FrontDoor::Impl::onClientData(Conn& c) {
     }
     if (end + 4 > options.max_head_bytes)
       return answer(c, 431, {{"error", "request head over " + std::to_string(options.max_head_bytes) + " bytes"}});
-    Head h;
-    if (!parseHead(c.from_client.substr(0, end + 4), h))
+    RequestHead h;
+    if (!parseRequestHead(c.from_client.substr(0, end + 4), h))
       return answer(c, 400, {{"error", "malformed request head (not HTTP/1.x, or a header that is not name: value)"}});
     return dispatch(c, h);
   }
@@ -389,7 +338,7 @@ void FrontDoor::Impl::onClientData(Conn& c) {
   if (c.from_client.size() >= c.request_bytes) connectBackend(c);
 }
 
-void FrontDoor::Impl::dispatch(Conn& c, const Head& h) {
+void FrontDoor::Impl::dispatch(Conn& c, const RequestHead& h) {
   const bool head_only = h.method == "HEAD";
   if (h.path == "/healthz" || h.path == "/readyz") {
     if (h.method != "GET" && !head_only) return answer(c, 405, {{"error", h.method + " " + h.path + ": only GET"}});

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "replay/log/assets.h"
+#include "replay/server/http_parse.h"
 #include "replay/server/server_impl.h"
 #include "retarget/hand_map.h"
 #include "twin/atomic_file.h"
@@ -94,47 +95,6 @@ json parseBody(const std::string& body) {
   }
 }
 
-struct FormPart {
-  std::string name, filename, body;
-};
-
-// multipart/form-data (RFC 7578): the parts between the boundary lines, each
-// with its Content-Disposition name and filename. Throws RequestError 400.
-std::vector<FormPart> formParts(const std::string& content_type, const std::string& body) {
-  const auto b = content_type.find("boundary=");
-  if (b == std::string::npos) throw RequestError(400, "multipart/form-data without a boundary");
-  std::string boundary = content_type.substr(b + 9);
-  if (const auto end = boundary.find(';'); end != std::string::npos) boundary.resize(end);
-  if (boundary.size() >= 2 && boundary.front() == '"') boundary = boundary.substr(1, boundary.size() - 2);
-  if (boundary.empty()) throw RequestError(400, "multipart/form-data with an empty boundary");
-  const std::string delimiter = "--" + boundary;
-  std::vector<FormPart> parts;
-  std::size_t at = body.find(delimiter);
-  if (at == std::string::npos) throw RequestError(400, "multipart body without its boundary");
-  for (;;) {
-    at += delimiter.size();
-    if (body.compare(at, 2, "--") == 0) return parts;  // the closing delimiter
-    if (body.compare(at, 2, "\r\n") != 0) throw RequestError(400, "malformed multipart body");
-    at += 2;
-    const auto head_end = body.find("\r\n\r\n", at);
-    const auto next = body.find("\r\n" + delimiter, at);
-    if (head_end == std::string::npos || next == std::string::npos || head_end > next)
-      throw RequestError(400, "malformed multipart part");
-    const std::string head = body.substr(at, head_end - at);
-    FormPart part;
-    auto quoted = [&](const std::string& key) {
-      const auto k = head.find(key + "=\"");
-      if (k == std::string::npos) return std::string();
-      const auto v = k + key.size() + 2;
-      return head.substr(v, head.find('"', v) - v);
-    };
-    part.name = quoted("name");
-    part.filename = quoted("filename");
-    part.body = body.substr(head_end + 4, next - head_end - 4);
-    parts.push_back(std::move(part));
-    at = next + 2;
-  }
-}
 
 }  // namespace
 

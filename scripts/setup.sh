@@ -29,6 +29,8 @@ packages=(
   xz-utils
   # the Python package (pip install .: nanobind and scikit-build-core come from PyPI)
   python3-venv python3-dev
+  # the fuzz targets (tests/fuzz, scripts/fuzz.sh): clang with libFuzzer and the sanitizers
+  clang libclang-rt-14-dev
 )
 
 # Node.js runs hyparquet, the independent reader of our Parquet files in the

@@ -64,7 +64,10 @@ add_executable(egotwin_tests
   replay/log/synthetic_operator_test.cc
   replay/server/server_test.cc
   replay/cli/outputs_unchanged_test.cc
+  fuzz/fuzz_regressions_test.cc
 )
+set_property(SOURCE fuzz/fuzz_regressions_test.cc APPEND PROPERTY COMPILE_DEFINITIONS
+  "EGOTWIN_FUZZ_REGRESSIONS=\"${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions\"")
 target_include_directories(egotwin_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(egotwin_tests PRIVATE egotwin_test_support ${orocos_kdl_LIBRARIES}
   ${KDL_PARSER_LIBRARY} GTest::gtest_main)

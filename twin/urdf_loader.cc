@@ -239,6 +239,7 @@ LinkDesc convertLink(const urdf::ModelInterface& model, const std::string& name,
   l.source = path;
   l.line = line;
   const std::string element = where("link", name, line);
+  if (!link) throw ModelError(path, element, "not a link of the robot (urdfdom did not take it)");
   if (link->inertial) {
     const auto& in = *link->inertial;
     l.inertial.present = true;
@@ -277,6 +278,8 @@ LinkDesc convertLink(const urdf::ModelInterface& model, const std::string& name,
 JointDesc convertJoint(const urdf::ModelInterface& model, const std::string& name, int line, const std::string& path) {
   const auto joint = model.getJoint(name);
   const std::string element = where("joint", name, line);
+  // Our index reads every <joint name>; urdfdom only the robot's own.
+  if (!joint) throw ModelError(path, element, "not a joint of the robot (urdfdom did not take it)");
   JointDesc j;
   j.name = name;
   j.source = path;

@@ -41,6 +41,12 @@ std::string shortestNumber(double v, bool single) {
   return std::string(buf, r.ptr);
 }
 
+// A string as JSON text; bytes that are not UTF-8 (files say nothing of
+// their encoding) replaced, not thrown on.
+std::string jsonText(const std::string& s) {
+  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // One attribute's values as JSON texts ("\"text\"", "3", "true"); false for
 // a kind that is neither strings, numbers nor booleans.
 bool attributeValues(hid_t attr, hid_t type, std::size_t n, std::vector<std::string>& out) {
@@ -52,10 +58,13 @@ bool attributeValues(hid_t attr, hid_t type, std::size_t n, std::vector<std::str
         H5Tset_size(memory.get(), H5T_VARIABLE);
         std::vector<char*> text(n, nullptr);
         if (H5Aread(attr, memory.get(), text.data()) < 0) return false;
+        // HDF5's strings freed before anything that may throw.
+        std::vector<std::string> copies;
         for (char* s : text) {
-          out.push_back(nlohmann::json(s ? std::string(s) : std::string()).dump());
+          copies.emplace_back(s ? s : "");
           H5free_memory(s);
         }
+        for (const std::string& c : copies) out.push_back(jsonText(c));
       } else {
         const std::size_t size = H5Tget_size(type);
         H5Tset_size(memory.get(), size);
@@ -64,7 +73,7 @@ bool attributeValues(hid_t attr, hid_t type, std::size_t n, std::vector<std::str
         if (H5Aread(attr, memory.get(), text.data()) < 0) return false;
         for (std::size_t i = 0; i < n; ++i) {
           const char* s = text.data() + i * size;
-          out.push_back(nlohmann::json(std::string(s, strnlen(s, size))).dump());
+          out.push_back(jsonText(std::string(s, strnlen(s, size))));
         }
       }
       return true;
@@ -91,7 +100,7 @@ bool attributeValues(hid_t attr, hid_t type, std::size_t n, std::vector<std::str
         char name[256];
         if (H5Tenum_nameof(memory.get(), raw.data() + i * size, name, sizeof name) < 0) return false;
         const std::string low = lower(name);
-        out.push_back(low == "true" || low == "false" ? low : nlohmann::json(std::string(name)).dump());
+        out.push_back(low == "true" || low == "false" ? low : jsonText(name));
       }
       return true;
     }
@@ -172,6 +181,16 @@ class H5File {
     if (rank < 0) fail(dataset + ": unreadable shape");
     dims.assign(static_cast<std::size_t>(rank), 0);
     H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    // The shape is the file's word: before anything is allocated for it, it
+    // must fit in what the file could hold uncompressed (64 times its size:
+    // gzip on poses gains far less), or 256 MiB of doubles where that is less.
+    std::error_code ec;
+    const double file_bytes = static_cast<double>(std::filesystem::file_size(path_, ec));
+    double n_claimed = 1;
+    for (hsize_t d : dims) n_claimed *= static_cast<double>(d);
+    if (n_claimed * sizeof(double) > std::max(64 * file_bytes, 256.0 * (1 << 20)))
+      fail(dataset + ": its shape claims " + std::to_string(static_cast<long long>(std::min(n_claimed, 9e18))) +
+           " values, more than the file can hold");
     std::size_t n = 1;
     for (hsize_t d : dims) n *= static_cast<std::size_t>(d);
     std::vector<double> values(n);

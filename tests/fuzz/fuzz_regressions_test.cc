@@ -1,0 +1,78 @@
+// The inputs the fuzz targets (tests/fuzz) found faults with, kept in
+// tests/fuzz/regressions/, each through the parser it broke: now a clean
+// error naming the file and what is wrong, or (for a dependency's own
+// fault, left to it) at least no crash.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "replay/log/log_input.h"
+#include "tests/support/temp_dir.h"
+#include "twin/errors.h"
+#include "twin/mesh.h"
+#include "twin/urdf_loader.h"
+
+namespace egotwin {
+namespace {
+
+std::string regression(const std::string& name) { return std::string(EGOTWIN_FUZZ_REGRESSIONS) + "/" + name; }
+
+std::string bytesOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// fuzz_urdf: a <joint> our index read but urdfdom did not (a name with '&'
+// in it) was looked up and dereferenced as null.
+TEST(FuzzRegressions, UrdfJointUrdfdomDidNotTakeIsAnError) {
+  const std::string path = regression("urdf_joint_outside_the_robot.urdf");
+  twin::UrdfOptions options;
+  options.allow_missing_meshes = true;
+  const std::string why = errorOf([&] { twin::loadUrdf(path, options); });
+  EXPECT_NE(why.find("not a joint of the robot"), std::string::npos) << why;
+  EXPECT_NE(why.find(path), std::string::npos) << why;
+}
+
+// fuzz_egodex: a dataset whose shape claimed 2^57 values was allocated
+// before it was read (out of memory).
+TEST(FuzzRegressions, EgoDexShapeLargerThanTheFileIsRefused) {
+  const std::string path = regression("egodex_shape_larger_than_the_file.hdf5");
+  const std::string why = errorOf([&] { replay::openLog(path, "egodex", {}); });
+  EXPECT_NE(why.find("more than the file can hold"), std::string::npos) << why;
+}
+
+// fuzz_egodex: a corrupt superblock leaks inside HDF5 1.10.8 when it
+// fails to open (its own fault, suppressed in tests/fuzz/lsan.supp); the
+// importer says what is wrong.
+TEST(FuzzRegressions, EgoDexCorruptSuperblockIsAnError) {
+  const std::string path = regression("egodex_corrupt_superblock.hdf5");
+  const std::string why = errorOf([&] { replay::openLog(path, "egodex", {}); });
+  EXPECT_NE(why.find("cannot be opened as an HDF5 file"), std::string::npos) << why;
+}
+
+// fuzz_mesh: a malformed ASCII STL leaks inside assimp 5.2.5 (its own fault,
+// suppressed in tests/fuzz/lsan.supp); here it must still be a clean error.
+TEST(FuzzRegressions, MalformedAsciiStlIsAnError) {
+  test::TempDir dir;
+  const std::string bytes = bytesOf(regression("mesh_stl_leak_in_assimp.bin"));
+  const std::string path = dir.write("mesh.stl", bytes.substr(1));  // the target's first byte picks STL
+  EXPECT_FALSE(errorOf([&] { twin::loadMesh(path, Eigen::Vector3d::Ones()); }).empty());
+}
+
+}  // namespace
+}  // namespace egotwin

@@ -36,7 +36,7 @@ if ! command -v clang++ >/dev/null; then
   exit 2
 fi
 if [[ ${#targets[@]} -eq 0 ]]; then
-  mapfile -t targets < <(cd "$root/tests/fuzz" && ls fuzz_*.cc | sed 's/\.cc$//')
+  mapfile -t targets < <(cd "$root/tests/fuzz" && ls fuzz_*.cc | grep -v '_test\.cc$' | sed 's/\.cc$//')
 fi
 
 mkdir -p "$build_dir"

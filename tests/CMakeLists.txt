@@ -137,6 +137,11 @@ add_test(NAME HouseLayout COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/sc
 add_test(NAME ServerUnderAbuse COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/abuse_check.py
   $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS} logs/synthetic_boxing.jsonl)
 set_tests_properties(ServerUnderAbuse PROPERTIES TIMEOUT 300)
+# Faults: SIGKILL during a job, an upload and state writes; a full state
+# folder and dataset folder (a tmpfs it mounts, else RLIMIT_FSIZE); a lost data root.
+add_test(NAME ServerRecoversFromFaults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/faults_check.py
+  $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
+set_tests_properties(ServerRecoversFromFaults PROPERTIES TIMEOUT 900)
 # The HTTP API fuzzed from its own OpenAPI description (schemathesis, in the
 # venv scripts/python-envs.sh makes; skips, saying why, without it).
 set(EGOTWIN_SCHEMATHESIS "${PROJECT_BINARY_DIR}/venvs/api-tests/bin/schemathesis" CACHE FILEPATH

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -54,10 +56,13 @@ void AtomicFile::discard() {
 void writeFileAtomically(const std::string& path, const std::string& content) {
   AtomicFile file(path);
   {
+    errno = 0;
     std::ofstream out(file.temporaryPath(), std::ios::binary | std::ios::trunc);
     out << content;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + file.temporaryPath());
+    out.close();
+    // The stream keeps no reason; errno still holds the failing call's (a full disk: ENOSPC).
+    if (!out)
+      throw std::runtime_error("cannot write " + file.temporaryPath() + (errno ? ": " + std::string(std::strerror(errno)) : ""));
   }
   file.commit();
 }

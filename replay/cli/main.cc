@@ -371,6 +371,10 @@ int runServe(const ServeArgs& a) {
   std::cout << "egotwin serve: listening on http://" << a.listen.substr(0, a.listen.rfind(':')) << ":"
             << server.port() << " (data root " << a.data_root << ", state " << a.state_dir << ", "
             << a.workers << " worker(s)" << (o.token.empty() ? "" : ", token required") << ")" << std::endl;
+  if (const auto& r = server.restored(); r.finished + r.requeued + r.partial_removed > 0)
+    std::cout << "egotwin serve: from an earlier run: " << r.finished << " finished job(s) listed, " << r.requeued
+              << " unfinished queued again, " << r.partial_removed << " partial file(s) of interrupted writes removed"
+              << std::endl;
   int sig = 0;
   sigwait(&signals, &sig);
   std::cout << "egotwin serve: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", draining" << std::endl;

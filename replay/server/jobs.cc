@@ -4,6 +4,7 @@
 #include <cctype>
 #include <ctime>
 #include <fstream>
+#include <iostream>
 #include <functional>
 #include <random>
 #include <set>
@@ -300,6 +301,8 @@ fs::path pathInside(const fs::path& root, const std::string& relative) {
 JobRunner::JobRunner(JobRunnerOptions options) : options_(std::move(options)) {
   if (options_.state_dir.empty()) throw std::invalid_argument("--state-dir: required");
   data_root_ = fs::weakly_canonical(options_.data_root.empty() ? fs::current_path() : fs::path(options_.data_root));
+  if (std::error_code ec; !fs::is_directory(data_root_, ec))
+    throw std::invalid_argument("--data-root " + data_root_.string() + ": no such folder");
   fs::create_directories(fs::path(options_.state_dir) / "jobs");
   // Jobs from an earlier run: finished ones listed, unfinished ones queued again.
   std::vector<std::pair<std::string, std::string>> restored;  // (created, id)
@@ -340,6 +343,19 @@ JobRunner::JobRunner(JobRunnerOptions options) : options_(std::move(options)) {
   }
   std::sort(restored.begin(), restored.end());
   for (const auto& [_, id] : restored) queue_.push_back(id);
+  restore_.requeued = static_cast<int>(restored.size());
+  restore_.finished = static_cast<int>(jobs_.size() - restored.size());
+  // Temporaries of writes a killed server never finished (twin/atomic_file.h
+  // names them NAME.part-PID-N): in the state folder and under uploads/.
+  for (const fs::path& top : {fs::path(options_.state_dir) / "jobs", data_root_ / "uploads"}) {
+    std::error_code ec;
+    if (!fs::is_directory(top, ec)) continue;
+    std::vector<fs::path> partial;
+    for (auto it = fs::recursive_directory_iterator(top, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      if (it->path().filename().string().find(".part-") != std::string::npos) partial.push_back(it->path());
+    for (const auto& p : partial) restore_.partial_removed += fs::remove_all(p, ec) > 0;
+  }
   for (int i = 0; i < options_.workers; ++i) threads_.emplace_back([this] { work(); });
 }
 
@@ -366,6 +382,18 @@ void JobRunner::persist(const Job& job) const {
   twin::writeFileAtomically((fs::path(options_.state_dir) / "jobs" / (job.id + ".json")).string(), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
+bool JobRunner::tryPersist(const Job& job) const {
+  try {
+    persist(job);
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << "egotwin serve: job " << job.id << " is " << job.state
+              << " but its state file cannot be written (" << e.what()
+              << "); after a restart it will be taken from its last written state\n";
+    return false;
+  }
+}
+
 nlohmann::json JobRunner::submit(const nlohmann::json& request) {
   if (!request.is_object()) throw RequestError(400, "expected a JSON object {\"kind\", \"log\", \"robot\", \"options\"}");
   for (const auto& [key, _] : request.items())
@@ -382,7 +410,11 @@ nlohmann::json JobRunner::submit(const nlohmann::json& request) {
   job->created = nowUtc();
   std::lock_guard<std::mutex> lock(mutex_);
   if (stopping_) throw RequestError(503, "the server is shutting down");
-  persist(*job);
+  try {
+    persist(*job);  // first: a job the state folder cannot hold is not taken
+  } catch (const std::exception& e) {
+    throw RequestError(507, "the state folder " + options_.state_dir + " cannot take the job: " + e.what());
+  }
   jobs_[job->id] = job;
   queue_.push_back(job->id);
   wake_.notify_one();
@@ -470,7 +502,9 @@ void JobRunner::work() {
       job = jobs_.at(queue_.front());
       queue_.erase(queue_.begin());
       job->state = "running";
-      persist(*job);
+      // A state folder that takes no file (full, gone) must not end the
+      // worker: the job runs, and runs again after a restart.
+      tryPersist(*job);
     }
     runJob(job);
   }
@@ -480,7 +514,6 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
   const fs::path dir = jobDir(job->id);
   std::error_code ec;
   fs::remove_all(dir, ec);
-  fs::create_directories(dir / "out");
   std::ostringstream text;
   CommandHooks hooks;
   hooks.out = &text;
@@ -493,6 +526,7 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
   std::string state = "done", error;
   nlohmann::json summary;
   try {
+    fs::create_directories(dir / "out");
     const JobCommand command = kindOf(job->kind).build(specOf(job->request, data_root_));
     summary = command((dir / "out").string(), hooks);
   } catch (const CommandCancelled&) {
@@ -501,7 +535,19 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
     state = "failed";
     error = e.what();
   }
-  twin::writeFileAtomically((dir / "out" / "log.txt").string(), text.str());
+  // A job that did not finish leaves no partial files (a full disk gets its
+  // space back): only its log.
+  if (state != "done") {
+    fs::remove_all(dir / "out", ec);
+    fs::create_directories(dir / "out", ec);
+  }
+  try {
+    twin::writeFileAtomically((dir / "out" / "log.txt").string(), text.str());
+  } catch (const std::exception& e) {
+    if (state == "done") state = "failed";
+    error += std::string(error.empty() ? "" : "; ") + "its log: " + e.what();
+    if (state == "failed") fs::remove_all(dir / "out", ec);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   job->state = state;
   job->error = error;
@@ -511,7 +557,7 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
     job->summary = summary;
     for (const auto& f : filesUnder(dir / "out")) job->artifacts.push_back(f);
   }
-  persist(*job);
+  tryPersist(*job);
   ++finished_total_;
 }
 

@@ -45,9 +45,17 @@ struct JobRunnerOptions {
   int workers = 1;        // threads running jobs; 0: jobs stay queued
 };
 
+// What a runner found of an earlier run in its state folder.
+struct RestoreReport {
+  int finished = 0;         // finished jobs, listed as they were
+  int requeued = 0;         // queued or running when the earlier server stopped: queued again
+  int partial_removed = 0;  // temporaries of writes it never finished, removed
+};
+
 class JobRunner {
  public:
   explicit JobRunner(JobRunnerOptions options);
+  const RestoreReport& restored() const { return restore_; }
   ~JobRunner();  // drains
 
   // Checks the request (kind, log path, robot, options) and queues it;
@@ -80,6 +88,8 @@ class JobRunner {
   };
   nlohmann::json view(const Job& job) const;
   void persist(const Job& job) const;  // under mutex_
+  // persist(), saying on stderr when the state file cannot be written; false then.
+  bool tryPersist(const Job& job) const;
   void work();
   void runJob(const std::shared_ptr<Job>& job);
   std::filesystem::path jobDir(const std::string& id) const;
@@ -93,6 +103,7 @@ class JobRunner {
   std::vector<std::thread> threads_;
   bool stopping_ = false;
   std::atomic<std::size_t> finished_total_{0};
+  RestoreReport restore_;
 };
 
 }  // namespace egotwin::replay

@@ -1,6 +1,7 @@
 #include "replay/server/server.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -56,6 +57,8 @@ Server::~Server() { stop(); }
 
 int Server::port() const { return impl_->port; }
 
+const RestoreReport& Server::restored() const { return impl_->jobs->restored(); }
+
 void Server::stop() {
   Impl& im = *impl_;
   if (im.stopped) return;
@@ -69,6 +72,13 @@ void Server::stop() {
 bool Server::Impl::ready(std::string& why) const {
   if (options.workers <= 0) {
     why = "no job workers (--workers 0): jobs are queued, not run";
+    return false;
+  }
+  // The data root can be listed (it may have gone, or lost its permissions).
+  std::error_code ec;
+  std::filesystem::directory_iterator root(options.data_root.empty() ? "." : options.data_root, ec);
+  if (ec) {
+    why = "the data root " + options.data_root + " cannot be read: " + ec.message();
     return false;
   }
   // The state folder takes a file: a probe written and removed.

@@ -20,6 +20,8 @@
 #include <memory>
 #include <string>
 
+#include "replay/server/jobs.h"
+
 namespace egotwin::replay {
 
 struct ServerOptions {
@@ -41,6 +43,8 @@ class Server {
   explicit Server(ServerOptions options);
   ~Server();  // stop()
   int port() const;
+  // What the job runner found of an earlier run in the state folder.
+  const RestoreReport& restored() const;
   // Stops accepting, closes streams, and lets running jobs finish.
   void stop();
 

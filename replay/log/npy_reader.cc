@@ -199,6 +199,12 @@ std::string memberBytes(std::string_view b, const ZipEntry& e, const std::string
   if (e.method == 0) {
     out.assign(b.substr(data, e.compressed));
   } else if (e.method == 8) {
+    // The header's size is the file's word: deflate gives at most 1032 bytes
+    // per byte it holds (zlib's technical details), so a larger claim is
+    // refused before anything is allocated for it.
+    if (e.size > e.compressed * 1032 + 1024)
+      throw LogError(where, 0, "the member claims " + std::to_string(e.size) + " bytes from " +
+                                   std::to_string(e.compressed) + " deflated: more than deflate can give (damaged)");
     out.resize(e.size);
     z_stream z{};
     if (inflateInit2(&z, -MAX_WBITS) != Z_OK) throw LogError(where, 0, "zlib could not start inflating");

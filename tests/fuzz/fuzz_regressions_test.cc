@@ -65,6 +65,16 @@ TEST(FuzzRegressions, EgoDexCorruptSuperblockIsAnError) {
   EXPECT_NE(why.find("cannot be opened as an HDF5 file"), std::string::npos) << why;
 }
 
+// fuzz_log: a .npz member whose header claimed 4 GB from a few deflated
+// bytes was allocated before inflating.
+TEST(FuzzRegressions, NpzMemberSizeBeyondDeflateIsRefused) {
+  test::TempDir dir;
+  const std::string bytes = bytesOf(regression("npz_member_size_beyond_deflate.bin"));
+  const std::string path = dir.write("left.npz", bytes.substr(1));  // the target's first byte picks .npz
+  const std::string why = errorOf([&] { replay::openLog(path, "npy", {}); });
+  EXPECT_NE(why.find("more than deflate can give"), std::string::npos) << why;
+}
+
 // fuzz_mesh: a malformed ASCII STL leaks inside assimp 5.2.5 (its own fault,
 // suppressed in tests/fuzz/lsan.supp); here it must still be a clean error.
 TEST(FuzzRegressions, MalformedAsciiStlIsAnError) {

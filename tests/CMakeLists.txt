@@ -65,6 +65,7 @@ add_executable(egotwin_tests
   replay/server/server_test.cc
   replay/cli/outputs_unchanged_test.cc
   fuzz/fuzz_regressions_test.cc
+  twin/pose_repair_test.cc
 )
 set_property(SOURCE fuzz/fuzz_regressions_test.cc APPEND PROPERTY COMPILE_DEFINITIONS
   "EGOTWIN_FUZZ_REGRESSIONS=\"${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions\"")

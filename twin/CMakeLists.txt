@@ -14,6 +14,7 @@ add_library(egotwin_twin
   kinematics.cc
   mesh.cc
   model_path.cc
+  pose_repair.cc
   robot_config.cc
   robot_description.cc
   robot_model.cc

@@ -544,6 +544,9 @@ void addAuditCommand(CLI::App& app, Invocation& inv) {
                         "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
   audit_cmd->add_option("--rate", audit.rate, "frame rate of the audit clock (Hz)")->capture_default_str();
   audit_cmd->add_option("--out", audit.out, "output folder")->required();
+  audit_cmd->add_flag("--repair", audit.repair,
+                      "also repair each mapped pose to the nearest one within the limits with no pair overlapping "
+                      "(docs/repair.md), and report before and after");
   addModelOptions(audit_cmd, audit.robot);
   audit_cmd->callback([&inv] { inv.command = [&inv] { return runAudit(inv.audit); }; });
 }

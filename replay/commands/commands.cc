@@ -208,6 +208,7 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
   const rt::WristCalibration calibration =
       rt::loadWristCalibration(a.calibration.empty() ? assets + "/calibration/quest_r1pro.yaml" : a.calibration);
   AuditOptions options;
+  if (a.repair) options.repair = twin::PoseRepairOptions{};
   if (a.hands != Hands::kBoth) options.sides = {a.hands == Hands::kLeft ? HandSide::kLeft : HandSide::kRight};
   const Timeline timeline(log, a.rate);
   // Progress over all mappings' frames together.
@@ -222,6 +223,11 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
     out << "  " << name << ": " << m["share_in_collision"].get<double>() * 100 << "% of frames in self-collision, "
         << m["pairs"].size() << " pairs ever in contact, " << m["limit_violations"].size()
         << " joints past a limit before clamping\n";
+    if (m.contains("repair"))
+      out << "    repaired: " << m["repair"]["frames_in_collision_after"].get<std::size_t>()
+          << " frames still deeper than 1 mm, " << m["repair"]["frames_failed"].get<std::size_t>()
+          << " repairs failed, mean joint change " << m["repair"]["joint_change_rad"]["mean"].get<double>()
+          << " rad\n";
   }
   out << "  wrote " << a.out << "/{report.json, frames.csv, audit.png}\n";
   return report;

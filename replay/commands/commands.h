@@ -79,6 +79,7 @@ struct AuditCommand {
   std::string calibration;
   std::string out;
   double rate = 100;  // Hz
+  bool repair = false;  // also repair each mapped pose (twin/pose_repair.h) and report before and after
 };
 
 struct RenderCommand {

@@ -1,6 +1,7 @@
 #include "replay/report/audit_report.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,29 +71,47 @@ class MappingAudit {
   MappingAudit(const AuditContext& c, const std::string& name, std::array<std::shared_ptr<const retarget::HandMap>, 2> maps,
                int index)
       : c_(c), name_(name), maps_(std::move(maps)), data_(*c.model),
-        depth_series_{name, chartColour(index), {}}, limit_series_{name, chartColour(index), {}} {}
+        depth_series_{name, chartColour(index), {}}, limit_series_{name, chartColour(index), {}},
+        repaired_series_{name, chartColour(index), {}} {
+    if (c.options.repair) repair_ = std::make_unique<twin::PoseRepair>(c.audit, *c.options.repair);
+  }
 
   void frame(const ReplayFrame& f, std::string& csv) {
     std::string pair_list;
     const double max_depth = collisions(f, pair_list);
     const double excess = limits(f);
     double dir_mean = 0, pinch_mean = 0;
-    const bool validated = validate(f, dir_mean, pinch_mean);
+    const bool validated = validate(f, f.q_target, dir_mean, pinch_mean, before_);
     depth_series_.y.push_back(max_depth);
     limit_series_.y.push_back(excess);
     csv += std::to_string(f.index) + "," + fmt(f.t) + "," + name_ + "," + std::to_string(close_.size()) + "," +
            fmt(max_depth) + "," + fmt(excess) + "," + (validated ? fmt(dir_mean) : "") + "," +
-           (pinch_n_ ? fmt(pinch_mean) : "") + "," + pair_list + "\n";
+           (pinch_n_ ? fmt(pinch_mean) : "") + "," + pair_list;
+    if (repair_) {
+      const auto [depth, change] = repaired(f);
+      csv += "," + fmt(depth) + "," + fmt(change);
+    }
+    csv += "\n";
   }
 
   nlohmann::json summary() const;
   ChartSeries& depthSeries() { return depth_series_; }
   ChartSeries& limitSeries() { return limit_series_; }
+  ChartSeries& repairedSeries() { return repaired_series_; }
 
  private:
+  // The fingertip validation's figures, before or after repair.
+  struct Validation {
+    std::array<std::vector<double>, 5> direction_error;  // deg, per finger
+    std::array<std::vector<double>, 4> pinch_error;      // mm, thumb to each finger
+  };
   double collisions(const ReplayFrame& f, std::string& pair_list);
   double limits(const ReplayFrame& f);
-  bool validate(const ReplayFrame& f, double& dir_mean, double& pinch_mean);
+  bool validate(const ReplayFrame& f, const Eigen::VectorXd& q, double& dir_mean, double& pinch_mean, Validation& v);
+  // The frame's pose repaired: its deepest overlap left (m) and largest joint change (rad).
+  std::pair<double, double> repaired(const ReplayFrame& f);
+  nlohmann::json validationJson(const Validation& v) const;
+  nlohmann::json repairSummary() const;
 
   const AuditContext& c_;
   std::string name_;
@@ -103,15 +122,22 @@ class MappingAudit {
   std::map<std::pair<int, int>, PairStats> pairs_;
   std::map<std::string, LimitStats> limits_;
   std::map<std::string, std::pair<double, double>> range_;  // joint -> (min, max) of the targets
-  std::array<std::vector<double>, 5> direction_error_;      // deg, per finger
-  std::array<std::vector<double>, 4> pinch_error_;          // mm, thumb to each finger
+  Validation before_, after_;
   std::vector<std::pair<double, std::size_t>> worst_;       // (depth, frame)
   std::size_t in_collision_ = 0;
   std::map<std::string, std::size_t> by_kind_;
   int pinch_n_ = 0;  // this frame's pinch distances
   TimelineFrame tf_;
-  ChartSeries depth_series_, limit_series_;
+  ChartSeries depth_series_, limit_series_, repaired_series_;
+  // Repair: the repairer, the last repaired pose, and what repair did.
+  std::unique_ptr<twin::PoseRepair> repair_;
+  Eigen::VectorXd repaired_q_, previous_q_;
+  bool have_previous_ = false;
+  std::size_t repaired_frames_ = 0, failed_frames_ = 0, collision_after_ = 0, limit_after_ = 0;
+  std::vector<double> joint_change_, depth_after_;  // per frame: rad, m
+  double repair_seconds_ = 0;
 };
+
 
 // The frame's overlapping pairs; returns the deepest penetration (m).
 double MappingAudit::collisions(const ReplayFrame& f, std::string& pair_list) {
@@ -167,7 +193,8 @@ double MappingAudit::limits(const ReplayFrame& f) {
 // Validation against the human hand model driven by the same glove or
 // keypoints: the fingertip directions and pinch distances, robot against
 // human, in the palm frame. False when no side was validated.
-bool MappingAudit::validate(const ReplayFrame& f, double& dir_mean, double& pinch_mean) {
+bool MappingAudit::validate(const ReplayFrame& f, const Eigen::VectorXd& q, double& dir_mean, double& pinch_mean,
+                            Validation& v) {
   c_.timeline.frame(f.index, tf_);
   double dir_sum = 0, pinch_sum = 0;
   int dir_n = 0;
@@ -186,7 +213,7 @@ bool MappingAudit::validate(const ReplayFrame& f, double& dir_mean, double& pinc
     const twin::HandKeypoints k = twin::humanHandKeypoints(c_.human, angles, side);
     const retarget::FingertipRetargeter& ft = *c_.tips[s];
     Eigen::VectorXd x(ft.dof());
-    ft.extract(f.q_target, x);
+    ft.extract(q, x);
     retarget::TipPositions robot;
     ft.kinematics().forward(x, robot);
     retarget::TipPositions target;
@@ -195,13 +222,13 @@ bool MappingAudit::validate(const ReplayFrame& f, double& dir_mean, double& pinc
       const Eigen::Vector3d a = target.col(j), b = robot.col(j);
       const double cosine = std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0);
       const double deg = std::acos(cosine) * 180 / M_PI;
-      direction_error_[j].push_back(deg);
+      v.direction_error[j].push_back(deg);
       dir_sum += deg;
       ++dir_n;
     }
     for (int j = 1; j < 5; ++j) {
       const double e = 1000 * std::abs((target.col(0) - target.col(j)).norm() - (robot.col(0) - robot.col(j)).norm());
-      pinch_error_[j - 1].push_back(e);
+      v.pinch_error[j - 1].push_back(e);
       pinch_sum += e;
       ++pinch_n_;
     }
@@ -240,9 +267,7 @@ nlohmann::json MappingAudit::summary() const {
   nlohmann::json lj = nlohmann::json::object();
   for (const auto& [joint, ls] : limits_) lj[joint] = {{"frames", ls.frames}, {"max_excess_rad", ls.max_excess}};
   mj["limit_violations"] = lj;
-  nlohmann::json vj;
-  for (int j = 0; j < 5; ++j) vj["fingertip_direction_error_deg"][kFingers[j]] = spread(direction_error_[j]);
-  for (int j = 1; j < 5; ++j) vj["pinch_distance_error_mm"][std::string("thumb_") + kFingers[j]] = spread(pinch_error_[j - 1]);
+  nlohmann::json vj = validationJson(before_);
   nlohmann::json ru = nlohmann::json::object();
   for (const auto& [joint, r] : range_) {
     const int q = m.qIndex(joint);
@@ -251,7 +276,62 @@ nlohmann::json MappingAudit::summary() const {
   }
   vj["range_use"] = ru;
   mj["validation"] = vj;
+  if (repair_) mj["repair"] = repairSummary();
   return mj;
+}
+
+nlohmann::json MappingAudit::validationJson(const Validation& v) const {
+  nlohmann::json vj;
+  for (int j = 0; j < 5; ++j) vj["fingertip_direction_error_deg"][kFingers[j]] = spread(v.direction_error[j]);
+  for (int j = 1; j < 5; ++j) vj["pinch_distance_error_mm"][std::string("thumb_") + kFingers[j]] = spread(v.pinch_error[j - 1]);
+  return vj;
+}
+
+// Each frame's mapped pose repaired, with the pull toward the last repaired
+// frame; the repaired pose audited as the mapped one is.
+std::pair<double, double> MappingAudit::repaired(const ReplayFrame& f) {
+  repaired_q_ = f.q_target;
+  const auto start = std::chrono::steady_clock::now();
+  const twin::PoseRepairResult r = repair_->repair(repaired_q_, have_previous_ ? &previous_q_ : nullptr);
+  repair_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  previous_q_ = repaired_q_;
+  have_previous_ = true;
+  repaired_frames_ += r.changed;
+  failed_frames_ += r.failed;
+  if (r.deepest_after > twin::PoseRepairOptions{}.allowed_depth) ++collision_after_;
+  const twin::RobotModel& m = *c_.model;
+  for (int c = 0; c < m.nq; ++c)
+    if (repaired_q_[c] < m.q_lower[c] - 1e-12 || repaired_q_[c] > m.q_upper[c] + 1e-12) {
+      ++limit_after_;
+      break;
+    }
+  joint_change_.push_back(r.max_joint_change);
+  depth_after_.push_back(r.deepest_after);
+  repaired_series_.y.push_back(r.deepest_after);
+  double dir_mean = 0, pinch_mean = 0;
+  validate(f, repaired_q_, dir_mean, pinch_mean, after_);
+  return {r.deepest_after, r.max_joint_change};
+}
+
+nlohmann::json MappingAudit::repairSummary() const {
+  const std::size_t frames = c_.timeline.frameCount();
+  double mean_change = 0;
+  for (double c : joint_change_) mean_change += c;
+  if (!joint_change_.empty()) mean_change /= static_cast<double>(joint_change_.size());
+  const twin::PoseRepairOptions& o = repair_->options();
+  nlohmann::json rj;
+  rj["settings"] = {{"margin_m", o.margin}, {"allowed_depth_m", o.allowed_depth}, {"tolerance_m", o.tolerance},
+                    {"smoothness", o.smoothness}, {"max_iterations", o.max_iterations}};
+  rj["frames_repaired"] = repaired_frames_;
+  rj["frames_in_collision_after"] = collision_after_;  // a pair deeper than allowed_depth left
+  rj["frames_failed"] = failed_frames_;
+  rj["share_failed"] = frames ? double(failed_frames_) / frames : 0.0;
+  rj["frames_past_a_limit_after"] = limit_after_;
+  rj["max_depth_after_m"] = spread(depth_after_);
+  rj["joint_change_rad"] = {{"mean", mean_change}, {"max", quantile(joint_change_, 1.0)}};
+  rj["validation_after"] = validationJson(after_);
+  rj["us_per_frame"] = frames ? repair_seconds_ * 1e6 / frames : 0.0;
+  return rj;
 }
 
 }  // namespace
@@ -277,10 +357,12 @@ nlohmann::json auditLog(const Timeline& timeline, std::shared_ptr<const twin::Ro
   report["frames"] = timeline.frameCount();
   report["audited_pairs"] = audit.pairs().size();
   report["allowed_pairs"] = audit.allowedCount();
-  std::string csv = "frame,t,mapping,contacts,max_depth_m,limit_excess_rad,fingertip_direction_error_deg,pinch_error_mm,pairs\n";
-  std::vector<ChartPanel> panels(2);
+  std::string csv = "frame,t,mapping,contacts,max_depth_m,limit_excess_rad,fingertip_direction_error_deg,pinch_error_mm,pairs";
+  csv += options.repair ? ",repaired_max_depth_m,repair_joint_change_rad\n" : "\n";
+  std::vector<ChartPanel> panels(options.repair ? 3 : 2);
   panels[0].name = "max penetration depth (m) per frame";
   panels[1].name = "max joint-limit excess before clamping (rad) per frame";
+  if (options.repair) panels[2].name = "max penetration depth after repair (m) per frame";
   nlohmann::json chart_series = nlohmann::json::array();
 
   int mapping_index = 0;
@@ -302,10 +384,13 @@ nlohmann::json auditLog(const Timeline& timeline, std::shared_ptr<const twin::Ro
     chart_series.push_back({{"mapping", config.name}, {"rgb", {depth.rgb[0], depth.rgb[1], depth.rgb[2]}}});
     panels[0].series.push_back(std::move(mapping.depthSeries()));
     panels[1].series.push_back(std::move(mapping.limitSeries()));
+    if (options.repair) panels[2].series.push_back(std::move(mapping.repairedSeries()));
     ++mapping_index;
   }
+  nlohmann::json panel_names = nlohmann::json::array();
+  for (const auto& p : panels) panel_names.push_back(p.name);
   report["chart"] = {{"file", "audit.png"},
-                     {"panels", {panels[0].name, panels[1].name}},
+                     {"panels", panel_names},
                      {"x", "frame"},
                      {"series", chart_series}};
   fs::create_directories(out_dir);

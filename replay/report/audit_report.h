@@ -7,19 +7,21 @@
 //        out DIR/report.json (per mapping: share of frames in collision,
 //            per-pair counts, depths and runs, worst frames, limit
 //            violations per joint, fingertip direction and pinch errors,
-//            range use), DIR/frames.csv, DIR/audit.png (the mappings side
-//            by side over time).
+//            range use; with repair, the same after it and what it cost),
+//            DIR/frames.csv, DIR/audit.png (the mappings side by side over time).
 // Called by `egotwin audit` and `egotwin demo`.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "replay/log/timeline.h"
 #include "retarget/wrist_pose.h"
+#include "twin/pose_repair.h"
 #include "twin/robot_model.h"
 
 namespace egotwin::replay {
@@ -29,6 +31,10 @@ struct AuditOptions {
   std::vector<twin::HandSide> sides = {twin::HandSide::kLeft, twin::HandSide::kRight};
   // After each audited frame of each mapping (progress, cancel: it may throw to stop the audit).
   std::function<void()> on_frame;
+  // Set: each frame's mapped pose is also repaired (twin/pose_repair.h), and
+  // each mapping's report gains a `repair` block (after repair: frames in
+  // collision, failures, depths, joint change, validation) and audit.png a panel.
+  std::optional<twin::PoseRepairOptions> repair;
 };
 
 // Audits each mapping (preset name or file) and writes the three outputs

@@ -5,7 +5,8 @@
 // stream: glove waypoints every 0.5 s through manus_dg5f_egopi for both
 // hands and arm waypoints every 1.5 s, cosine-interpolated, FK done
 // beforehand. `ours`: CollisionAudit::check at margin 0 with one
-// CollisionCache for the stream, one core. `fcl`: FCL 0.7 on the same pairs
+// CollisionCache for the stream, one core. `repair`: each frame's pose
+// repaired (twin/pose_repair.h, its defaults), one core. `fcl`: FCL 0.7 on the same pairs
 // and the same pieces (fcl::Sphere, Capsule, Box: what SelfCollision uses),
 // collide() with contacts (the depth ours also gives), once through FCL's
 // dynamic AABB tree broadphase and once pair by pair; the faster is `fcl`.
@@ -28,6 +29,7 @@
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 #include "twin/collision_audit.h"
+#include "twin/pose_repair.h"
 
 namespace egotwin::bench {
 namespace {
@@ -46,9 +48,9 @@ constexpr double kArmStep = 1.5;       // s between arm waypoints
 
 double cosineBlend(double a, double b, double s) { return a + (b - a) * (0.5 - 0.5 * std::cos(M_PI * s)); }
 
-// The stream's link poses, frame by frame.
+// The stream's link poses, frame by frame (and its configurations, into `qs`).
 std::vector<KinematicsData> bimanualStream(std::shared_ptr<const twin::RobotModel> model,
-                                           const twin::CollisionAudit& audit) {
+                                           const twin::CollisionAudit& audit, std::vector<Eigen::VectorXd>* qs = nullptr) {
   const twin::RobotModel& m = *model;
   std::mt19937 rng(20261215);
   test::GlovePoses left(model, twin::HandSide::kLeft), right(model, twin::HandSide::kRight);
@@ -100,6 +102,7 @@ std::vector<KinematicsData> bimanualStream(std::shared_ptr<const twin::RobotMode
     right.apply(gr, q);
     twin::forwardKinematics(m, q, data);
     out.push_back(data);
+    if (qs) qs->push_back(q);
   }
   return out;
 }
@@ -216,7 +219,8 @@ class FclAudit {
 json bimanual() {
   const auto model = test::preset("r1pro_tesollo");
   const twin::CollisionAudit audit(model);
-  const std::vector<KinematicsData> frames = bimanualStream(model, audit);
+  std::vector<Eigen::VectorXd> qs;
+  const std::vector<KinematicsData> frames = bimanualStream(model, audit, &qs);
   const int n = static_cast<int>(frames.size());
   json out;
   out["preset"] = "r1pro_tesollo (embedded models)";
@@ -251,6 +255,33 @@ json bimanual() {
                  {"us_per_frame", best_s * 1e6 / n},
                  {"uncached_frames_per_s", n / uncached_s},
                  {"contacts", our_contacts}};
+
+  // Repair (twin/pose_repair.h): each frame's pose repaired, pulled toward
+  // the last repaired one, one core; best of 3 runs.
+  {
+    double repair_s = 1e9;
+    int repaired = 0, failed = 0, after = 0;
+    for (int run = 0; run < 3; ++run) {
+      twin::PoseRepair repair(audit);
+      Eigen::VectorXd previous;
+      repaired = failed = after = 0;
+      const auto start = Clock::now();
+      for (const auto& q0 : qs) {
+        Eigen::VectorXd q = q0;
+        const twin::PoseRepairResult r = repair.repair(q, previous.size() ? &previous : nullptr);
+        previous = q;
+        repaired += r.changed;
+        failed += r.failed;
+        after += r.deepest_after > repair.options().allowed_depth;
+      }
+      repair_s = std::min(repair_s, elapsedUs(start) * 1e-6);
+    }
+    out["repair"] = {{"frames_per_s", n / repair_s},
+                     {"us_per_frame", repair_s * 1e6 / n},
+                     {"frames_repaired", repaired},
+                     {"frames_failed", failed},
+                     {"collision_frames_after", after}};
+  }
 
   // FCL, same pairs and pieces.
   FclAudit fcl(audit);

@@ -441,6 +441,9 @@ void addReplayCommand(CLI::App& app, Invocation& inv) {
                          "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
   replay_cmd->add_option("--rate", replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   replay_cmd->add_flag("--no-physics", replay.no_physics, "kinematic replay: the achieved q is the target");
+  replay_cmd->add_flag("--repair", replay.repair,
+                       "each frame's hand targets repaired to the nearest pose within the limits with no pair overlapping "
+                       "(docs/repair.md) before the twin follows them");
   replay_cmd->add_option("--solver-iterations", replay.solver_iterations,
                          "the Bullet solver's sweeps per 1 kHz step, at most (fewer once converged)")
       ->capture_default_str();
@@ -488,6 +491,9 @@ void addRenderCommand(CLI::App& app, Invocation& inv) {
   render_cmd->add_flag("--no-images", render.no_images, "no per-frame PNGs");
   render_cmd->add_option("--rate", render.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   render_cmd->add_flag("--no-physics", render.replay.no_physics, "kinematic replay: the achieved q is the target");
+  render_cmd->add_flag("--repair", render.replay.repair,
+                       "each frame's hand targets repaired to the nearest pose within the limits with no pair overlapping "
+                       "(docs/repair.md) before the twin follows them");
   render_cmd->add_option("--out", render.replay.out, "output folder")->required();
   addModelOptions(render_cmd, render.replay.robot);
   render_cmd->callback([&inv] { inv.command = [&inv] { return runRender(inv.render); }; });
@@ -527,6 +533,9 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
                          "whole export (merge orders shards by it)")->check(CLI::NonNegativeNumber);
   export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
+  export_cmd->add_flag("--repair", export_args.replay.repair,
+                       "each frame's hand targets repaired to the nearest pose within the limits with no pair overlapping "
+                       "(docs/repair.md) before the twin follows them");
   addModelOptions(export_cmd, export_args.replay.robot);
   export_cmd->callback([&inv] { inv.command = [&inv] { return runExport(inv.export_args); }; });
 }

@@ -69,6 +69,7 @@ struct ReplayCommand {
   double rate = 100;  // Hz
   int solver_iterations = 100;
   bool no_limit_rows = false;
+  bool repair = false;  // each frame's hand targets repaired (twin/pose_repair.h) before the twin follows them
 };
 
 struct AuditCommand {

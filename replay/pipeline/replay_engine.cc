@@ -1,5 +1,7 @@
 #include "replay/pipeline/replay_engine.h"
 
+#include "twin/collision_audit.h"
+
 #include <stdexcept>
 
 #include "retarget/dg5f_angles.h"
@@ -102,6 +104,13 @@ void Replay::run(const Timeline& timeline, const std::function<void(const Replay
   }
   TeleopStep step(rig_, options_.arm_velocity_scale);
   startArms(step, timeline);
+  std::unique_ptr<twin::CollisionAudit> audit;
+  std::unique_ptr<twin::PoseRepair> repair;
+  if (options_.repair) {
+    audit = std::make_unique<twin::CollisionAudit>(rig_->model);
+    repair = std::make_unique<twin::PoseRepair>(*audit, *options_.repair);
+  }
+  Eigen::VectorXd repaired_last;
   twin::KinematicsData data(*rig_->model);
   TimelineFrame tf;
   ReplayFrame out;
@@ -114,6 +123,10 @@ void Replay::run(const Timeline& timeline, const std::function<void(const Replay
     const std::array<SideStep, 2>& sides = step.step(teleopInput(tf, controllers), 1.0 / timeline.rate());
     for (int s = 0; s < 2; ++s) static_cast<SideStep&>(out.side[s]) = sides[s];
     out.q_target = step.q();
+    if (repair) {
+      out.repair = repair->repair(out.q_target, i > 0 ? &repaired_last : nullptr);
+      repaired_last = out.q_target;
+    }
     if (world) {
       if (i == 0) world->reset(out.q_target);
       world->control(out.q_target);

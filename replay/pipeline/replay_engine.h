@@ -27,6 +27,7 @@
 
 #include "replay/log/timeline.h"
 #include "replay/pipeline/teleop_step.h"
+#include "twin/pose_repair.h"
 #include "retarget/arm_ik.h"
 #include "retarget/hand_map.h"
 #include "retarget/wrist_pose.h"
@@ -46,6 +47,9 @@ struct ReplayOptions {
   double solver_residual = 1e-8;
   bool limit_rows = true;  // twin::WorldOptions::limit_rows
   bool motor_rows = false;  // twin::WorldOptions::motor_rows: PD as Bullet motor rows (slower)
+  // Set: each frame's hand targets are repaired (twin/pose_repair.h) before
+  // the twin follows them.
+  std::optional<twin::PoseRepairOptions> repair;
 };
 
 // Per side, what one frame did: the teleop step's report and the wrist
@@ -58,6 +62,7 @@ struct SideFrame : SideStep {
 
 struct ReplayFrame {
   std::size_t index = 0;
+  twin::PoseRepairResult repair;  // with ReplayOptions::repair: what repairing this frame's targets took
   double t = 0;  // s
   std::string subtask;
   Eigen::VectorXd q_target;    // rad, (nq)
@@ -79,6 +84,7 @@ class Replay {
 
   const TeleopRig& rig() const { return *rig_; }
   const twin::RobotModel& model() const { return *rig_->model; }
+  const ReplayOptions& options() const { return options_; }
   const retarget::HandMap* map(twin::HandSide side) const { return rig_->map(side); }
   const retarget::ArmIk& arm(twin::HandSide side) const { return rig_->arm(side); }
   const Eigen::VectorXd& posture() const { return rig_->posture; }

@@ -87,6 +87,9 @@ ReplayReport::ReplayReport(const Replay& replay, const Timeline& timeline, const
 }
 
 void ReplayReport::add(const ReplayFrame& f) {
+  repaired_ += f.repair.changed;
+  repair_failed_ += f.repair.failed;
+  repair_change_max_ = std::max(repair_change_max_, f.repair.max_joint_change);
   const twin::RobotModel& m = replay_.model();
   ++frames_;
   char head[64];
@@ -198,6 +201,10 @@ nlohmann::json ReplayReport::summary() const {
     tracking[group] = {{"max_rad", max}, {"rms_rad", std::sqrt(sq / n)}};
   }
   j["tracking_error"] = tracking;
+  if (replay_.options().repair)
+    j["repair"] = {{"frames_repaired", repaired_},
+                   {"frames_failed", repair_failed_},
+                   {"max_joint_change_rad", repair_change_max_}};
   nlohmann::json streams;
   for (const StreamReport& r : timeline_.reports()) {
     if (!r.present) continue;

@@ -44,6 +44,8 @@ class ReplayReport {
   SideStats stats_[2];
   std::vector<double> track_max_, track_sq_;  // per coordinate
   std::size_t frames_ = 0;
+  std::size_t repaired_ = 0, repair_failed_ = 0;  // with repair on
+  double repair_change_max_ = 0;                  // rad
 };
 
 }  // namespace egotwin::replay

@@ -119,6 +119,7 @@ void readReplayOptions(OptionReader& r, ReplayCommand& c) {
   r.preset("mapping", c.mapping);
   r.read("rate", c.rate);
   r.read("no_physics", c.no_physics);
+  r.read("repair", c.repair);
 }
 
 // The command's own range checks (replay/commands), as the command line runs them.
@@ -157,6 +158,7 @@ JobCommand auditJob(const JobSpec& s) {
   r.preset("mappings", c.mappings);
   r.choice("hands", c.hands);
   r.read("rate", c.rate);
+  r.read("repair", c.repair);
   r.finish();
   check(c);
   return [c](const std::string& out, const CommandHooks& h) mutable {

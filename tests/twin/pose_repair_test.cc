@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -123,6 +124,33 @@ TEST(PoseRepairAudit, BundledLogsAreCollisionFreeAfterRepair) {
     EXPECT_GT(rep["frames_repaired"].get<int>(), 0) << log;
     RecordProperty(std::string(log) + "_failed", rep["frames_failed"].get<int>());
   }
+}
+
+// replay --repair: the twin follows the repaired targets, and the summary
+// says what repair did; without it the replay is as before.
+TEST(PoseRepairAudit, ReplayFollowsTheRepairedTargets) {
+  test::TempDir dir;
+  const std::string log = test::assetsDir() + "/logs/synthetic_hand_exercise.jsonl";
+  std::string out;
+  for (const char* variant : {"plain", "repaired"}) {
+    const std::string extra = std::string(variant) == "repaired" ? " --repair" : "";
+    ASSERT_EQ(test::run(test::egotwinBinary() + " replay " + log + " --no-physics" + extra + " --out " +
+                            (dir.path() / variant).string(),
+                        out),
+              0)
+        << out;
+  }
+  std::ifstream plain_in(dir.path() / "plain/summary.json"), repaired_in(dir.path() / "repaired/summary.json");
+  const nlohmann::json plain = nlohmann::json::parse(plain_in), repaired = nlohmann::json::parse(repaired_in);
+  EXPECT_FALSE(plain.contains("repair"));
+  ASSERT_TRUE(repaired.contains("repair"));
+  EXPECT_GT(repaired["repair"]["frames_repaired"].get<int>(), 0);
+  EXPECT_EQ(repaired["repair"]["frames_failed"], 0);
+  auto bytes = [&](const char* variant) {
+    std::ifstream in(dir.path() / variant / "trajectory.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(bytes("plain"), bytes("repaired"));
 }
 
 }  // namespace

@@ -137,6 +137,10 @@ const StreamTargets& StreamSession::step(const StreamSample& sample) {
     out_.q = filter_->filter(out_.q, sample.t);
     m.applyMimic(out_.q);
   }
+  if (repair_) {
+    out_.repair = repair_->repair(out_.q, repaired_last_.size() ? &repaired_last_ : nullptr);
+    repaired_last_ = out_.q;
+  }
   twin::forwardKinematics(m, out_.q, data_);
   std::vector<twin::LinkPairDistance> close;
   rig_->audit->check(data_, 0.0, close, &cache_);
@@ -144,6 +148,12 @@ const StreamTargets& StreamSession::step(const StreamSample& sample) {
   for (const auto& d : close)
     if (d.distance < 0) out_.collisions.push_back(d);
   return out_;
+}
+
+void StreamSession::setRepair(const std::optional<twin::PoseRepairOptions>& options) {
+  repair_.reset();
+  repaired_last_.resize(0);
+  if (options) repair_ = std::make_unique<twin::PoseRepair>(*rig_->audit, *options);
 }
 
 void StreamSession::setFilter(const std::optional<retarget::OneEuroOptions>& options) {

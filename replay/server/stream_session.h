@@ -33,6 +33,7 @@
 #include "retarget/one_euro.h"
 #include "retarget/wrist_pose.h"
 #include "twin/collision_audit.h"
+#include "twin/pose_repair.h"
 #include "twin/kinematics.h"
 #include "twin/robot_model.h"
 
@@ -71,6 +72,7 @@ struct StreamTargets {
   std::vector<std::string> clamped;   // hand joints clamped to a limit this sample
   std::vector<std::string> refused;   // per side, why a glove sample was refused
   std::vector<twin::LinkPairDistance> collisions;  // overlapping pairs (distance < 0)
+  twin::PoseRepairResult repair;                  // with repair on: what it took this sample
 };
 
 class StreamSession {
@@ -81,6 +83,10 @@ class StreamSession {
   // Smooths every target (arm and hand coordinates) with a One-Euro filter
   // before the collision check, or not (nullopt, the default).
   void setFilter(const std::optional<retarget::OneEuroOptions>& options);
+  // Repairs each sample's hand targets (twin/pose_repair.h, after the
+  // filter) before the collision check and the answer, or not (the default).
+  void setRepair(const std::optional<twin::PoseRepairOptions>& options);
+  bool repairing() const { return repair_ != nullptr; }
 
   // One sample to targets; sides without data hold their last targets.
   const StreamTargets& step(const StreamSample& sample);
@@ -98,6 +104,8 @@ class StreamSession {
   twin::CollisionCache cache_;
   double last_t_ = -1;
   std::optional<retarget::OneEuroFilter> filter_;
+  std::unique_ptr<twin::PoseRepair> repair_;
+  Eigen::VectorXd repaired_last_;
   StreamTargets out_;
 };
 

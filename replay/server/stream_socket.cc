@@ -70,6 +70,10 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
         }
         session->setFilter(o);  // throws std::invalid_argument for values out of range
       }
+      if (m.contains("repair")) {
+        if (!m["repair"].is_boolean()) throw std::invalid_argument("repair: expected true or false");
+        if (m["repair"].get<bool>()) session->setRepair(twin::PoseRepairOptions{});
+      }
       double watchdog = options.watchdog_s;
       if (m.contains("watchdog_ms")) {
         if (!m["watchdog_ms"].is_number() || m["watchdog_ms"].get<double>() <= 0)
@@ -275,6 +279,11 @@ void Server::Impl::streamLoop(StreamConnection& s) {
       out["collisions"].push_back({{"a", m.link_name[c.link_a]}, {"b", m.link_name[c.link_b]}, {"depth", -c.distance}});
     if (t.collisions.empty()) safe = {{"t", t.t}, {"arm_q", out["arm_q"]}, {"hand_q", out["hand_q"]}};
     out["safe"] = t.collisions.empty();
+    if (s.session->repairing())
+      out["repair"] = {{"changed", t.repair.changed},
+                       {"failed", t.repair.failed},
+                       {"max_joint_change_rad", t.repair.max_joint_change},
+                       {"deepest_after_m", t.repair.deepest_after}};
     out["dropped"] = dropped;
     out["dropped_total"] = dropped_total;
     if (holding) out["resumed"] = true;

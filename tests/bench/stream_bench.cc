@@ -162,11 +162,8 @@ std::string sampleMessage(std::size_t i, double rate) {
   return j.dump();
 }
 
-}  // namespace
-
-nlohmann::json benchStream() {
-  const char* env = std::getenv("EGOTWIN_BENCH_STREAM_S");
-  const double duration_s = env ? std::atof(env) : 60;
+// Four streams for duration_s, each opened with repair on or off.
+nlohmann::json runStreams(double duration_s, bool repair) {
   const int streams = 4;
   const double rate = kRate;
   test::TempDir dir;
@@ -183,7 +180,7 @@ nlohmann::json benchStream() {
     auto c = std::make_unique<StreamClient>();
     c->fd = connectStream(server.port());
     if (c->fd < 0) return {{"error", "cannot open a WebSocket on the server"}};
-    sendText(c->fd, nlohmann::json{{"type", "open"}, {"robot", "r1pro_tesollo"}}.dump());
+    sendText(c->fd, nlohmann::json{{"type", "open"}, {"robot", "r1pro_tesollo"}, {"repair", repair}}.dump());
     c->reader = std::thread([p = c.get()] { readFrames(*p); });
     clients.push_back(std::move(c));
   }
@@ -256,6 +253,17 @@ nlohmann::json benchStream() {
           {"rss_mb_end", rss_end},
           {"note", "p50_ms/p99_ms: server receipt to answer per sample (mapping + arm IK + self-collision check); "
                    "round trip: client send to answer over loopback; no rendering"}};
+}
+
+}  // namespace
+
+nlohmann::json benchStream() {
+  const char* env = std::getenv("EGOTWIN_BENCH_STREAM_S");
+  const double duration_s = env ? std::atof(env) : 60;
+  nlohmann::json out = runStreams(duration_s, false);
+  // The same with each sample's hand pose repaired (docs/repair.md).
+  out["repair"] = runStreams(duration_s, true);
+  return out;
 }
 
 }  // namespace egotwin::bench

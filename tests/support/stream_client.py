@@ -6,6 +6,9 @@ usage: stream_client.py URL MODE [TOKEN]
   watchdog  open, 5 samples, silence until the watchdog speaks, 1 more
   frames    open asking for ego frames every 5 answers, 20 samples, each
             answered before the next is sent; the frames' JPEG headers
+  repair    open with repair on, then 20 fist samples (every flex at 90 deg),
+            each answered before the next is sent; every answer's repair and
+            deepest collision
 Prints one JSON object with what it saw; exits 1 on a protocol error.
 """
 import asyncio
@@ -40,6 +43,8 @@ async def main(url, mode, token):
                    "watchdog_ms": watchdog_ms}
         if mode == "frames":
             opening["frames"] = {"every": 5, "cameras": ["ego"], "quality": 70}
+        if mode == "repair":
+            opening["repair"] = True
         await ws.send(json.dumps(opening))
         opened = json.loads(await asyncio.wait_for(ws.recv(), 60))
         out["opened"] = opened
@@ -56,6 +61,19 @@ async def main(url, mode, token):
                 out["last"] = m
             await ws.send("{not json")
             out["bad"] = json.loads(await asyncio.wait_for(ws.recv(), 30))
+        elif mode == "repair":
+            out["repairs"] = []
+            for i in range(20):
+                m_sample = sample(0.01 * i, i)
+                fist = [10.0] + [90.0] * 19
+                for k in range(0, 20, 4):
+                    fist[k] = 0.0  # spreads at rest, flexes at 90
+                m_sample["glove_left"] = m_sample["glove_right"] = fist
+                await ws.send(json.dumps(m_sample))
+                m = json.loads(await asyncio.wait_for(ws.recv(), 30))
+                deepest = max([c["depth"] for c in m.get("collisions", [])], default=0.0)
+                out["repairs"].append({"repair": m.get("repair"), "deepest": deepest})
+                out["answers"] += 1
         elif mode == "frames":
             out["frames"] = []
             for i in range(20):

@@ -543,6 +543,22 @@ TEST_F(StreamTest, AnswersEverySampleInOrder) {
 #if EGOTWIN_HAVE_EGL
 // Rendered frames on the stream, at a lower rate than the targets: the
 // ego camera every 5 answers, as JPEG.
+TEST_F(StreamTest, RepairsEachSampleWhenAsked) {
+  ServerProcess s(dir_.path(), serveArgs());
+  ASSERT_GT(s.port(), 0) << s.output();
+  json r;
+  ASSERT_EQ(client(s, "repair", r), 0) << r.dump();
+  ASSERT_EQ(r["answers"], 20);
+  int changed = 0;
+  for (const auto& a : r["repairs"]) {
+    ASSERT_TRUE(a["repair"].is_object()) << a.dump();
+    changed += a["repair"]["changed"].get<bool>();
+    EXPECT_FALSE(a["repair"]["failed"].get<bool>()) << a.dump();
+    EXPECT_LE(a["deepest"].get<double>(), 0.001) << a.dump();
+  }
+  EXPECT_GT(changed, 0) << "fists should need repair: " << r.dump();
+}
+
 TEST_F(StreamTest, SendsRenderedFramesEveryNAnswers) {
   EGOTWIN_REQUIRE_EGL();
   ServerProcess s(dir_.path(), serveArgs());

@@ -51,10 +51,11 @@ void PoseRepair::linearise(const Eigen::VectorXd& q) {
     const std::pair<int, int> key{d.link_a, d.link_b};
     if (std::find(remembered_.begin(), remembered_.end(), key) == remembered_.end()) remembered_.push_back(key);
   }
-  for (const auto& [a, b] : remembered_) {
-    const bool present = std::any_of(close_.begin(), close_.end(),
-                                     [&](const LinkPairDistance& d) { return d.link_a == a && d.link_b == b; });
-    if (!present) close_.push_back(audit_.geometry().distance(data_, a, b));
+  for (const std::pair<int, int>& key : remembered_) {
+    const bool present = std::any_of(close_.begin(), close_.end(), [&](const LinkPairDistance& d) {
+      return d.link_a == key.first && d.link_b == key.second;
+    });
+    if (!present) close_.push_back(audit_.geometry().distance(data_, key.first, key.second));
   }
   const int n = static_cast<int>(coordinates_.size());
   A_.setZero(static_cast<int>(close_.size()), n);

@@ -1,6 +1,8 @@
 // The live stream: one WebSocket per teleop session, a thread each that
 // answers the newest sample, a watchdog, and optional rendered frames.
 #include <algorithm>
+#include <thread>
+#include <exception>
 #include <filesystem>
 
 #include "replay/log/assets.h"
@@ -29,7 +31,21 @@ std::shared_ptr<const StreamRig> Server::Impl::rig(const std::string& robot, con
   }
   std::lock_guard<std::mutex> lock(rigs_mutex);
   auto& r = rigs[key];
-  if (!r) r = buildStreamRig(robot, mapping, file);
+  if (!r) {
+    // Loading a robot is deep work (URDF, meshes, collision pieces); CivetWeb's
+    // connection threads have small stacks (an AddressSanitizer build overflows
+    // them), so it runs on a thread of its own, with the default stack.
+    std::exception_ptr failed;
+    std::thread loader([&] {
+      try {
+        r = buildStreamRig(robot, mapping, file);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    });
+    loader.join();
+    if (failed) std::rethrow_exception(failed);
+  }
   return r;
 }
 

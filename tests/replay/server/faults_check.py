@@ -43,6 +43,8 @@ import urllib.error
 import urllib.request
 
 FAILURES = []
+SERVERS = []  # every server a fault started: stopped after it, whatever happened
+MOUNTS = []   # every file system a fault mounted: unmounted after its servers stop
 
 
 def check(ok, what):
@@ -66,6 +68,7 @@ class Server:
             if self.proc.poll() is not None:
                 break
             time.sleep(0.05)
+        SERVERS.append(self)
         if not self.url:
             raise RuntimeError("egotwin serve did not start: " + self.output())
 
@@ -110,7 +113,9 @@ class Server:
                 self.proc.wait(60)
             except subprocess.TimeoutExpired:
                 self.proc.kill()
-        os.unlink(self.log.name)
+                self.proc.wait(30)
+        if os.path.exists(self.log.name):
+            os.unlink(self.log.name)
 
 
 def partial_files(*roots):
@@ -233,12 +238,20 @@ def kill_writes(egotwin, tmp, log):
 def small_fs(path, kib):
     """Mounts a tmpfs of `kib` KiB at path; False where it may not."""
     os.makedirs(path, exist_ok=True)
-    return subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={kib}k", "tmpfs", path],
-                          capture_output=True).returncode == 0
+    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={kib}k", "tmpfs", path],
+                        capture_output=True).returncode == 0
+    if ok:
+        MOUNTS.append(path)
+    return ok
 
 
 def unmount(path):
-    subprocess.run(["umount", path], capture_output=True)
+    for server in SERVERS:  # a server still running keeps the file system busy
+        server.stop()
+    if subprocess.run(["umount", path], capture_output=True).returncode != 0:
+        subprocess.run(["umount", "-l", path], capture_output=True)
+    if path in MOUNTS:
+        MOUNTS.remove(path)
 
 
 def fsize_limit(kib):
@@ -356,6 +369,12 @@ def main():
             except Exception as e:  # a fault the check did not foresee is a failure too
                 FAILURES.append(f"{name}: {type(e).__name__}: {e}")
                 said = "error"
+            finally:
+                for server in SERVERS:
+                    server.stop()
+                SERVERS.clear()
+                for path in list(MOUNTS):
+                    unmount(path)
             print(f"faults_check: {name:13s} {'ok' if len(FAILURES) == before else 'FAILED'}: {said}", flush=True)
     for f in FAILURES:
         print("faults_check: " + f, file=sys.stderr)

@@ -34,6 +34,31 @@
 
 namespace egotwin::twin {
 
+// The hands' independent coordinates (the variables of a projection over
+// hand poses or velocities) and, per coordinate of the model, its variable:
+// its own, its mimic leader's, or -1 outside the hands.
+struct HandVariables {
+  explicit HandVariables(const RobotModel& model);
+  std::vector<int> coordinates;
+  std::vector<int> variable_of;
+  int size() const { return static_cast<int>(coordinates.size()); }
+};
+
+// Scratch for distanceRow: the two links' Jacobians and a row over every coordinate.
+struct DistanceRowScratch {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_a, J_b;
+  Eigen::RowVectorXd full;
+};
+
+// How a pair's signed distance changes with the variables:
+// n . (J_b(p_b) - J_a(p_a)), n from a to b, mimic followers folded into
+// their leaders; added into `row` (zeroed by the caller, one entry per
+// variable). False, leaving the row alone, where the witness points give no
+// direction (touching). `data` at the pair's configuration.
+bool addDistanceRow(const RobotModel& model, const KinematicsData& data, const LinkPairDistance& d,
+                    const HandVariables& variables, DistanceRowScratch& scratch,
+                    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row);
+
 struct HandContactOptions {
   double margin = 0.002;    // m: pairs closer than this take part
   double erp = 0.2;         // share of an overlap removed per step
@@ -60,14 +85,12 @@ class HandContact {
   SelfCollision geometry_;
   std::vector<std::pair<int, int>> pairs_;
   CollisionCache cache_;
-  std::vector<int> coordinates_;  // the hand's independent coordinates (the projection's variables)
-  std::vector<int> variable_of_;  // per coordinate: its (or its leader's) variable, -1 outside the hands
+  HandVariables variables_;
   std::vector<LinkPairDistance> close_;
   Eigen::MatrixXd A_;          // contacts x variables
   std::vector<std::vector<int>> nonzero_;  // per contact row, its nonzero variables
-  Eigen::RowVectorXd row_;     // scratch: a row over every coordinate
   Eigen::VectorXd b_, lambda_, x_, row_norm_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J_a_, J_b_;
+  DistanceRowScratch scratch_;
 };
 
 }  // namespace egotwin::twin

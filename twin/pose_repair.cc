@@ -7,7 +7,7 @@
 namespace egotwin::twin {
 
 PoseRepair::PoseRepair(const CollisionAudit& audit, PoseRepairOptions options)
-    : audit_(audit), options_(options), data_(audit.model()) {
+    : audit_(audit), options_(options), variables_(audit.model()), data_(audit.model()) {
   if (!(options_.margin >= 0) || !(options_.allowed_depth >= 0) || !(options_.tolerance > 0) ||
       !(options_.smoothness >= 0) || !(options_.activation >= 0) || options_.max_iterations < 1 ||
       options_.max_sweeps < 1 || !(options_.step > 0))
@@ -15,20 +15,13 @@ PoseRepair::PoseRepair(const CollisionAudit& audit, PoseRepairOptions options)
         "repair: margin, allowed_depth, smoothness and activation >= 0, tolerance and step > 0, iterations and "
         "sweeps >= 1");
   const RobotModel& m = audit.model();
-  variable_of_.assign(m.nq, -1);
-  for (int c = 0; c < m.nq; ++c) {
-    if (m.isMimic(c) || m.link_mount[m.joint_child[m.q_joint[c]]].empty()) continue;
-    variable_of_[c] = static_cast<int>(coordinates_.size());
-    coordinates_.push_back(c);
-  }
-  for (int c = 0; c < m.nq; ++c)
-    if (m.isMimic(c) && variable_of_[m.q_mimic_leader[c]] >= 0) variable_of_[c] = variable_of_[m.q_mimic_leader[c]];
-  const int n = static_cast<int>(coordinates_.size());
+  const std::vector<int>& coordinates = variables_.coordinates;
+  const int n = variables_.size();
   lower_.resize(n);
   upper_.resize(n);
   for (int j = 0; j < n; ++j) {
-    lower_[j] = m.q_lower[coordinates_[j]];
-    upper_[j] = m.q_upper[coordinates_[j]];
+    lower_[j] = m.q_lower[coordinates[j]];
+    upper_[j] = m.q_upper[coordinates[j]];
   }
 }
 
@@ -57,25 +50,16 @@ void PoseRepair::linearise(const Eigen::VectorXd& q) {
     });
     if (!present) close_.push_back(audit_.geometry().distance(data_, key.first, key.second));
   }
-  const int n = static_cast<int>(coordinates_.size());
+  const int n = variables_.size();
   A_.setZero(static_cast<int>(close_.size()), n);
   b_.setZero(static_cast<int>(close_.size()));
   int k = 0;
   for (const LinkPairDistance& d : close_) {
-    Eigen::Vector3d normal = d.p_b - d.p_a;
-    const double length = normal.norm();
-    // p_b - p_a = d n, apart or inside; touching points give no direction.
-    if (length < 1e-12 || std::abs(d.distance) < 1e-12) continue;
-    normal *= (d.distance > 0 ? 1.0 : -1.0) / length;
-    linkJacobian(m, data_, d.link_a, data_.X_WL[d.link_a].inverse() * d.p_a, J_a_);
-    linkJacobian(m, data_, d.link_b, data_.X_WL[d.link_b].inverse() * d.p_b, J_b_);
-    row_.noalias() = normal.transpose() * (J_b_.topRows<3>() - J_a_.topRows<3>());
-    for (int c = 0; c < m.nq; ++c) {
-      const int var = variable_of_[c];
-      if (var < 0 || row_[c] == 0) continue;
-      A_(k, var) += m.isMimic(c) ? m.q_mimic_multiplier[c] * row_[c] : row_[c];
+    if (!addDistanceRow(m, data_, d, variables_, scratch_, A_.row(k))) continue;
+    if (A_.row(k).squaredNorm() < 1e-18) {  // no hand joint moves the pair: the row is reused
+      A_.row(k).setZero();
+      continue;
     }
-    if (A_.row(k).squaredNorm() < 1e-18) continue;  // no hand joint moves the pair
     b_[k] = options_.margin - d.distance;
     ++k;
   }
@@ -129,17 +113,18 @@ void PoseRepair::solve(const Eigen::VectorXd& x0, const Eigen::VectorXd& h, Eige
 }
 
 void PoseRepair::place(const Eigen::VectorXd& x, Eigen::VectorXd& q) const {
-  for (std::size_t j = 0; j < coordinates_.size(); ++j) q[coordinates_[j]] = x[static_cast<int>(j)];
+  for (int j = 0; j < variables_.size(); ++j) q[variables_.coordinates[j]] = x[j];
   audit_.model().applyMimic(q);
 }
 
 PoseRepairResult PoseRepair::repair(Eigen::VectorXd& q, const Eigen::VectorXd* previous) {
   PoseRepairResult r;
-  const int n = static_cast<int>(coordinates_.size());
+  const std::vector<int>& coordinates = variables_.coordinates;
+  const int n = variables_.size();
   Eigen::VectorXd x_map(n);
   bool within = true;
   for (int j = 0; j < n; ++j) {
-    x_map[j] = q[coordinates_[j]];
+    x_map[j] = q[coordinates[j]];
     within = within && x_map[j] >= lower_[j] && x_map[j] <= upper_[j];
   }
   r.deepest_after = deepest(q);
@@ -149,7 +134,7 @@ PoseRepairResult PoseRepair::repair(Eigen::VectorXd& q, const Eigen::VectorXd* p
   Eigen::VectorXd h = Eigen::VectorXd::Ones(n), x0 = x_map;
   if (previous && options_.smoothness > 0) {
     const double s = options_.smoothness;
-    for (int j = 0; j < n; ++j) x0[j] = (x_map[j] + s * (*previous)[coordinates_[j]]) / (1 + s);
+    for (int j = 0; j < n; ++j) x0[j] = (x_map[j] + s * (*previous)[coordinates[j]]) / (1 + s);
     h.array() += s;
   }
   Eigen::VectorXd x = x_map.cwiseMax(lower_).cwiseMin(upper_);
@@ -171,7 +156,7 @@ PoseRepairResult PoseRepair::repair(Eigen::VectorXd& q, const Eigen::VectorXd* p
   r.deepest_after = best_depth;
   r.failed = r.deepest_after > options_.allowed_depth;
   for (int j = 0; j < n; ++j)
-    r.max_joint_change = std::max(r.max_joint_change, std::abs(q[coordinates_[j]] - x_map[j]));
+    r.max_joint_change = std::max(r.max_joint_change, std::abs(q[coordinates[j]] - x_map[j]));
   return r;
 }
 

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "twin/collision_audit.h"
+#include "twin/hand_contact.h"
 #include "twin/kinematics.h"
 
 namespace egotwin::twin {
@@ -62,7 +63,7 @@ class PoseRepair {
   // configuration of the same stream, or null.
   PoseRepairResult repair(Eigen::VectorXd& q, const Eigen::VectorXd* previous = nullptr);
 
-  const std::vector<int>& coordinates() const { return coordinates_; }
+  const std::vector<int>& coordinates() const { return variables_.coordinates; }
   const PoseRepairOptions& options() const { return options_; }
 
  private:
@@ -73,8 +74,7 @@ class PoseRepair {
 
   const CollisionAudit& audit_;
   PoseRepairOptions options_;
-  std::vector<int> coordinates_;  // the hands' independent coordinates (the variables)
-  std::vector<int> variable_of_;  // per coordinate: its (or its leader's) variable, -1 outside the hands
+  HandVariables variables_;  // the hands' independent coordinates: the QP's variables
   KinematicsData data_;
   CollisionCache cache_;
   std::vector<LinkPairDistance> close_;
@@ -84,8 +84,7 @@ class PoseRepair {
   Eigen::VectorXd lower_, upper_;  // per variable: the limits
   Eigen::VectorXd low_, up_;       // per variable: this step's bounds (limits and trust region)
   Eigen::VectorXd mu_, mu_low_, mu_up_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J_a_, J_b_;
-  Eigen::RowVectorXd row_;
+  DistanceRowScratch scratch_;
 };
 
 }  // namespace egotwin::twin

@@ -298,7 +298,7 @@ std::pair<double, double> MappingAudit::repaired(const ReplayFrame& f) {
   have_previous_ = true;
   repaired_frames_ += r.changed;
   failed_frames_ += r.failed;
-  if (r.deepest_after > twin::PoseRepairOptions{}.allowed_depth) ++collision_after_;
+  if (r.deepest_after > repair_->options().allowed_depth) ++collision_after_;
   const twin::RobotModel& m = *c_.model;
   for (int c = 0; c < m.nq; ++c)
     if (repaired_q_[c] < m.q_lower[c] - 1e-12 || repaired_q_[c] > m.q_upper[c] + 1e-12) {

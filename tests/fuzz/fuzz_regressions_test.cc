@@ -12,6 +12,7 @@
 
 #include "replay/log/log_input.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
 #include "twin/errors.h"
 #include "twin/mesh.h"
 #include "twin/urdf_loader.h"
@@ -28,14 +29,6 @@ std::string bytesOf(const std::string& path) {
   return s.str();
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // fuzz_urdf: a <joint> our index read but urdfdom did not (a name with '&'
 // in it) was looked up and dereferenced as null.
@@ -43,7 +36,7 @@ TEST(FuzzRegressions, UrdfJointUrdfdomDidNotTakeIsAnError) {
   const std::string path = regression("urdf_joint_outside_the_robot.urdf");
   twin::UrdfOptions options;
   options.allow_missing_meshes = true;
-  const std::string why = errorOf([&] { twin::loadUrdf(path, options); });
+  const std::string why = test::errorOf([&] { twin::loadUrdf(path, options); });
   EXPECT_NE(why.find("not a joint of the robot"), std::string::npos) << why;
   EXPECT_NE(why.find(path), std::string::npos) << why;
 }
@@ -52,7 +45,7 @@ TEST(FuzzRegressions, UrdfJointUrdfdomDidNotTakeIsAnError) {
 // before it was read (out of memory).
 TEST(FuzzRegressions, EgoDexShapeLargerThanTheFileIsRefused) {
   const std::string path = regression("egodex_shape_larger_than_the_file.hdf5");
-  const std::string why = errorOf([&] { replay::openLog(path, "egodex", {}); });
+  const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
   EXPECT_NE(why.find("more than the file can hold"), std::string::npos) << why;
 }
 
@@ -61,7 +54,7 @@ TEST(FuzzRegressions, EgoDexShapeLargerThanTheFileIsRefused) {
 // importer says what is wrong.
 TEST(FuzzRegressions, EgoDexCorruptSuperblockIsAnError) {
   const std::string path = regression("egodex_corrupt_superblock.hdf5");
-  const std::string why = errorOf([&] { replay::openLog(path, "egodex", {}); });
+  const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
   EXPECT_NE(why.find("cannot be opened as an HDF5 file"), std::string::npos) << why;
 }
 
@@ -71,7 +64,7 @@ TEST(FuzzRegressions, NpzMemberSizeBeyondDeflateIsRefused) {
   test::TempDir dir;
   const std::string bytes = bytesOf(regression("npz_member_size_beyond_deflate.bin"));
   const std::string path = dir.write("left.npz", bytes.substr(1));  // the target's first byte picks .npz
-  const std::string why = errorOf([&] { replay::openLog(path, "npy", {}); });
+  const std::string why = test::errorOf([&] { replay::openLog(path, "npy", {}); });
   EXPECT_NE(why.find("more than deflate can give"), std::string::npos) << why;
 }
 
@@ -81,7 +74,7 @@ TEST(FuzzRegressions, MalformedAsciiStlIsAnError) {
   test::TempDir dir;
   const std::string bytes = bytesOf(regression("mesh_stl_leak_in_assimp.bin"));
   const std::string path = dir.write("mesh.stl", bytes.substr(1));  // the target's first byte picks STL
-  EXPECT_FALSE(errorOf([&] { twin::loadMesh(path, Eigen::Vector3d::Ones()); }).empty());
+  EXPECT_FALSE(test::errorOf([&] { twin::loadMesh(path, Eigen::Vector3d::Ones()); }).empty());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // loading them.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -36,6 +37,9 @@ int run(const std::string& command, std::string& output);
 
 // `s` as one word of a POSIX shell command, whatever it holds.
 std::string shellQuote(const std::string& s);
+
+// What f throws, as its what(); "" when it throws nothing.
+std::string errorOf(const std::function<void()>& f);
 
 }  // namespace egotwin::test
 

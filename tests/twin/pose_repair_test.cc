@@ -76,12 +76,16 @@ TEST_F(PoseRepairTest, RepairsRandomGlovePosesWithinLimitsAndIsAProjection) {
     ++colliding;
     failed += r.failed;
     EXPECT_NEAR(after, r.deepest_after, 1e-9) << i;
-    if (!r.failed) EXPECT_LE(after, repair.options().allowed_depth) << i;
+    if (!r.failed) {
+      EXPECT_LE(after, repair.options().allowed_depth) << i;
+    }
     // Within the limits; only the hands' coordinates moved.
     for (int c = 0; c < model_->nq; ++c) {
       EXPECT_GE(q[c], model_->q_lower[c] - 1e-12) << c;
       EXPECT_LE(q[c], model_->q_upper[c] + 1e-12) << c;
-      if (model_->link_mount[model_->joint_child[model_->q_joint[c]]].empty()) EXPECT_EQ(q[c], q_map[c]);
+      if (model_->link_mount[model_->joint_child[model_->q_joint[c]]].empty()) {
+        EXPECT_EQ(q[c], q_map[c]);
+      }
     }
     // Repaired again: unchanged.
     Eigen::VectorXd again = q;

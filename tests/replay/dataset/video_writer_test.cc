@@ -307,22 +307,14 @@ TEST(Mp4Writer, OpenBeforeTheFirstFrame) {
   EXPECT_EQ(s.at("height"), 64);
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(Mp4Writer, AMissingEncoderIsAClearError) {
-  EXPECT_NE(errorOf([] { videoCodecOfEncoder("mpeg4"); }).find("'mpeg4' is not one of libsvtav1, libx264"),
+  EXPECT_NE(test::errorOf([] { videoCodecOfEncoder("mpeg4"); }).find("'mpeg4' is not one of libsvtav1, libx264"),
             std::string::npos);
   test::TempDir dir;
   const fs::path path = dir.path() / "clip.mp4";
   Mp4Writer writer(path.string(), 30, VideoCodec{"av1", "libsvtav1_missing"});
-  const std::string e = errorOf([&] { writer.add(clipFrame(64, 64, 0)); });
+  const std::string e = test::errorOf([&] { writer.add(clipFrame(64, 64, 0)); });
   EXPECT_NE(e.find(path.string()), std::string::npos) << e;
   EXPECT_NE(e.find("no encoder libsvtav1_missing"), std::string::npos) << e;
   EXPECT_EQ(writer.finish(), "") << "never opened: nothing to finish";
@@ -335,13 +327,13 @@ TEST(Mp4Writer, FramesOfAnotherSizeAreRefused) {
   const fs::path path = dir.path() / "clip.mp4";
   Mp4Writer writer(path.string(), 30, codec);
   writer.add(clipFrame(96, 64, 0));
-  const std::string e = errorOf([&] { writer.add(clipFrame(64, 96, 1)); });
+  const std::string e = test::errorOf([&] { writer.add(clipFrame(64, 96, 1)); });
   EXPECT_NE(e.find(path.string() + ": a frame of 64x96 px in a video of 96x64"), std::string::npos) << e;
   Mp4Writer odd((dir.path() / "odd.mp4").string(), 30, codec);
-  EXPECT_NE(errorOf([&] { odd.open(97, 64); }).find("even"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { odd.open(97, 64); }).find("even"), std::string::npos);
   if (codec.encoder == "libsvtav1") {
     Mp4Writer small((dir.path() / "small.mp4").string(), 30, codec);
-    const std::string s = errorOf([&] { small.open(64, 48); });
+    const std::string s = test::errorOf([&] { small.open(64, 48); });
     EXPECT_NE(s.find("libsvtav1 needs frames of at least 64x64 px"), std::string::npos) << s;
   }
 }

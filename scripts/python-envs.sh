@@ -8,7 +8,8 @@
 # the one the package's tests run in (tests/python/test_package.py):
 #
 #   BUILD_DIR/venvs/egotwin      python3, the egotwin package (`pip install .`)
-#                                from BUILD_DIR's own build, and pytest
+#                                from BUILD_DIR's own build, pytest, and Ray
+#                                (its launcher egotwin.ray, tests/scale_out/)
 #
 # and the server's API fuzzing (tests/replay/server/schemathesis_check.py):
 #
@@ -131,7 +132,8 @@ package_env() {
   if [[ ! -x "$dir/bin/python" ]]; then
     python3 -m venv "$dir" || return 1
   fi
-  "$dir/bin/pip" install -q "nanobind==3.1.0" "scikit-build-core==1.2.1" "numpy>=1.21" "pytest>=7" || return 1
+  "$dir/bin/pip" install -q "nanobind==3.1.0" "scikit-build-core==1.2.1" "numpy>=1.21" "pytest>=7" "ray==2.60.0" ||
+    return 1
   echo "python-envs: installing the egotwin package from $build_dir"
   "$dir/bin/pip" install -q --no-build-isolation --no-deps --force-reinstall \
     -C build-dir="$build_dir" -C cmake.define.EGOTWIN_BUILD_TESTS=ON \

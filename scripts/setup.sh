@@ -31,6 +31,8 @@ packages=(
   python3-venv python3-dev
   # the fuzz targets (tests/fuzz, scripts/fuzz.sh): clang with libFuzzer and the sanitizers
   clang libclang-rt-14-dev
+  # the Slurm job array's test (tests/scale_out/slurm_check.py): a one-node Slurm on loopback
+  slurm-wlm munge
 )
 
 # Node.js runs hyparquet, the independent reader of our Parquet files in the

@@ -122,7 +122,7 @@ set_target_properties(egotwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 set(EGOTWIN_PEERS_PYTHON "${PROJECT_BINARY_DIR}/venvs/peers/bin/python" CACHE FILEPATH
   "Python of the peers' venv (tests/bench/peers/make_venv.sh)")
 set_source_files_properties(bench/render_bench.cc bench/egotwin_bench.cc PROPERTIES COMPILE_DEFINITIONS
-  "EGOTWIN_PEERS_PYTHON_DEFAULT=\"${EGOTWIN_PEERS_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\"")
+  "EGOTWIN_PEERS_PYTHON_DEFAULT=\"${EGOTWIN_PEERS_PYTHON}\";EGOTWIN_BENCH_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/bench\";EGOTWIN_PACKAGE_PYTHON_DEFAULT=\"${PROJECT_BINARY_DIR}/venvs/egotwin/bin/python\"")
 if(EGOTWIN_WITH_EGL)
   target_sources(egotwin-bench PRIVATE bench/render_bench.cc bench/bare_gl.cc bench/export_bench.cc)
   target_link_libraries(egotwin-bench PRIVATE OpenGL::OpenGL)
@@ -191,3 +191,16 @@ add_test(NAME PythonPackage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
   ${EGOTWIN_PACKAGE_PYTHON} $<TARGET_FILE:egotwin> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package.py)
 set_tests_properties(PythonPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "EGOTWIN_ASSETS=${EGOTWIN_SOURCE_ASSETS}")
+
+# Scale-out on real engines (docs/scale-out.md): a Ray head and two workers
+# on loopback with one worker killed mid-shard, in the package's venv; and a
+# one-node Slurm running the job array and its merge. Each equals the single
+# export byte for byte; each skips, saying why, where its engine is absent.
+if(EGOTWIN_WITH_EGL)
+  add_test(NAME ScaleOutOverRay COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scale_out/ray_check.py
+    ${EGOTWIN_PACKAGE_PYTHON} $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS}/logs)
+  add_test(NAME ScaleOutOverSlurm COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scale_out/slurm_check.py
+    $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS}/logs)
+  set_tests_properties(ScaleOutOverRay ScaleOutOverSlurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE
+    ENVIRONMENT "EGOTWIN_ASSETS=${EGOTWIN_SOURCE_ASSETS}")
+endif()

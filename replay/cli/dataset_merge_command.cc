@@ -17,14 +17,20 @@ void addMergeCommand(CLI::App& app, std::function<int()>& command) {
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "merge", "join LeRobot v3.0 exports into one dataset: independent exports appended in the order given, "
-               "shards of one export in their recorded order");
-  cmd->add_option("datasets", args->datasets, "the v3.0 dataset folders written by `egotwin export`")->required();
+      "merge", "join LeRobot v3.0 exports into one dataset: independent exports appended in the order given, or "
+               "the shards of one export (`egotwin export --shard I/N`, in any order) into the dataset the single "
+               "export writes");
+  cmd->add_option("datasets", args->datasets, "the v3.0 dataset folders or shard folders written by `egotwin export`")
+      ->required();
   cmd->add_option("--out", args->out, "the merged dataset folder (new or empty)")->required();
   cmd->callback([args, &command] {
     command = [args] {
       const auto summary = replay::mergeDatasets(args->datasets, args->out);
-      std::cout << "merged " << summary["datasets"] << " datasets: " << summary["episodes"] << " episodes, "
+      if (summary.contains("shards"))
+        std::cout << "merged " << summary["shards"] << " shards: " << summary["episodes"] << " episodes, "
+                  << summary["frames"] << " frames, " << summary["tasks"] << " tasks into " << args->out << "\n";
+      else
+        std::cout << "merged " << summary["datasets"] << " datasets: " << summary["episodes"] << " episodes, "
                 << summary["frames"] << " frames, " << summary["tasks"] << " tasks into " << args->out << "\n";
       return 0;
     };

@@ -22,6 +22,7 @@
 #include "replay/report/inspect_log.h"
 #include "replay/cli/cli_options.h"
 #include "replay/cli/dataset_merge_command.h"
+#include "replay/cli/slurm_script_command.h"
 #include "replay/cli/model_commands.h"
 #include "replay/log/log_input.h"
 #if EGOTWIN_HAVE_EGL
@@ -339,7 +340,21 @@ struct ServeArgs {
   std::size_t max_body = 1 << 20;
   int max_streams = 100;
   double header_timeout_ms = 2000;
+  std::string backend = "local";  // where export jobs run: local workers or ray
+  std::string ray_address, ray_python;
+  int ray_shards = 0;
 };
+
+// The Python of the environment this egotwin was installed into (a wheel
+// puts both in one bin/), else python3 on PATH.
+std::string pythonBesideThisExecutable() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (const char* name : {"python3", "python"})
+      if (std::filesystem::exists(self.parent_path() / name)) return (self.parent_path() / name).string();
+  return "python3";
+}
 
 // Serves until SIGTERM or SIGINT, then stops accepting and lets running
 // jobs finish (queued ones stay queued in the state folder).
@@ -354,6 +369,9 @@ int runServe(const ServeArgs& a) {
   o.max_body_bytes = a.max_body;
   o.max_streams = a.max_streams;
   o.header_timeout_s = a.header_timeout_ms / 1000;
+  if (a.backend == "ray")
+    o.ray = egotwin::replay::RayBackend{a.ray_python.empty() ? pythonBesideThisExecutable() : a.ray_python,
+                                        a.ray_address, a.ray_shards};
   // Every connection is a descriptor (two for a stream): the soft limit
   // raised to the hard one, so hundreds of idle clients do not exhaust it.
   rlimit files{};
@@ -370,7 +388,10 @@ int runServe(const ServeArgs& a) {
   egotwin::replay::Server server(o);
   std::cout << "egotwin serve: listening on http://" << a.listen.substr(0, a.listen.rfind(':')) << ":"
             << server.port() << " (data root " << a.data_root << ", state " << a.state_dir << ", "
-            << a.workers << " worker(s)" << (o.token.empty() ? "" : ", token required") << ")" << std::endl;
+            << a.workers << " worker(s)" << (o.token.empty() ? "" : ", token required")
+            << (o.ray ? ", exports on Ray" + (a.ray_address.empty() ? std::string(" (local)") : " at " + a.ray_address)
+                      : std::string())
+            << ")" << std::endl;
   if (const auto& r = server.restored(); r.finished + r.requeued + r.partial_removed > 0)
     std::cout << "egotwin serve: from an earlier run: " << r.finished << " finished job(s) listed, " << r.requeued
               << " unfinished queued again, " << r.partial_removed << " partial file(s) of interrupted writes removed"
@@ -502,13 +523,20 @@ void addRenderCommand(CLI::App& app, Invocation& inv) {
 void addExportCommand(CLI::App& app, Invocation& inv) {
   ExportArgs& export_args = inv.export_args;
   auto* export_cmd = app.add_subcommand(
-      "export", "replay logs and write a training dataset: LeRobot v2.1 or ALOHA-style HDF5, the robot twin and/or "
-                "the human view per log (docs/datasets.md)");
-  export_cmd->add_option("logs", export_args.logs, "the logs, one or more episodes each, in dataset order")->required();
+      "export", "replay logs and write a training dataset: LeRobot v3.0 or v2.1 or ALOHA-style HDF5, the robot twin "
+                "and/or the human view per log (docs/datasets.md); or one shard of it (docs/scale-out.md)");
+  export_cmd->add_option("logs", export_args.logs, "the logs, one or more episodes each, in dataset order");
+  export_cmd->add_option("--manifest", export_args.manifest,
+                         "instead of the logs: a text file naming them, one per line, relative to the current folder "
+                         "or absolute, each optionally followed by its task");
+  export_cmd->add_option("--shard", export_args.shard,
+                         "I/N: write shard I of N (LeRobot v3.0), its contiguous run of the logs, for `egotwin merge` "
+                         "to join");
   export_cmd->add_option("--robot", export_args.replay.robot.robot,
                          "robot preset or config (default: the first log's robot, else r1pro_tesollo)");
   addChoiceOption<egotwin::replay::DatasetFormat>(export_cmd, "--format", export_args.format,
-                                                  "lerobot (LeRobot v2.1, the default) or aloha (ALOHA-style HDF5)");
+                                                  "lerobot (LeRobot v3.0, the default), lerobot-v2.1 or aloha "
+                                                  "(ALOHA-style HDF5)");
   export_cmd->add_option("--out", export_args.out, "the dataset folder (resumed when it holds this export)")->required();
   export_cmd->add_option("--fps", export_args.fps, "dataset frame rate (Hz), at most the replay clock's")
       ->capture_default_str();
@@ -529,8 +557,6 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
   export_cmd->add_option("--lod", export_args.lod, "draw meshes simplified to this fraction of their triangles, 0.01 to 1")
       ->capture_default_str();
   export_cmd->add_option("--duration", export_args.duration, "export only each log's first S seconds (0: all)");
-  export_cmd->add_option("--first-episode", export_args.first_episode, "a shard: its episode 0 is episode N of the "
-                         "whole export (merge orders shards by it)")->check(CLI::NonNegativeNumber);
   export_cmd->add_option("--rate", export_args.replay.rate, "frame rate of the replay clock (Hz)")->capture_default_str();
   export_cmd->add_flag("--no-physics", export_args.replay.no_physics, "kinematic replay: the achieved q is the target");
   export_cmd->add_flag("--repair", export_args.replay.repair,
@@ -633,6 +659,20 @@ void addServeCommand(CLI::App& app, Invocation& inv) {
                         "a connection whose request head is not whole this long after it opened is dropped (ms)")
       ->check(CLI::Range(1.0, 60000.0))
       ->capture_default_str();
+  serve_cmd->add_option("--backend", serve.backend,
+                        "where export jobs run: local (the job workers) or ray (sharded over a Ray cluster by "
+                        "python -m egotwin.ray, docs/scale-out.md)")
+      ->check(CLI::IsMember({"local", "ray"}))
+      ->capture_default_str();
+  serve_cmd->add_option("--ray-address", serve.ray_address,
+                        "with --backend ray: the cluster's address (auto: the one this machine is part of; "
+                        "default: a local Ray)");
+  serve_cmd->add_option("--ray-python", serve.ray_python,
+                        "with --backend ray: a Python with the egotwin package and ray (default: the one beside "
+                        "this egotwin, else python3)");
+  serve_cmd->add_option("--ray-shards", serve.ray_shards,
+                        "with --backend ray: shards per export job (0: the cluster's CPUs over 2)")
+      ->check(CLI::NonNegativeNumber);
   serve_cmd->callback([&inv] { inv.command = [&inv] { return runServe(inv.serve); }; });
 }
 
@@ -651,6 +691,7 @@ int main(int argc, char** argv) {
   addRenderCommand(app, inv);
   addExportCommand(app, inv);
   egotwin::cli::addMergeCommand(app, inv.command);
+  egotwin::cli::addSlurmScriptCommand(app, inv.command);
   addAuditCommand(app, inv);
   addSynthCommand(app, inv);
   addAllowedPairsCommand(app, inv);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "replay/dataset/export_manifest.h"
 #include "replay/log/assets.h"
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
@@ -136,6 +137,16 @@ void checkOptions(const ExportCommand& c) {
   checkFps(c.fps, c.replay.rate);
   checkLod(c.lod);
   checkDuration(c.duration);
+  if (c.manifest.empty() == c.logs.empty())
+    throw OptionError("manifest", c.manifest.empty() ? "give the logs, or --manifest FILE"
+                                                     : "give the logs or --manifest FILE, not both");
+  if (!c.shard.empty()) {
+    try {
+      parseShard(c.shard);
+    } catch (const std::invalid_argument& e) {
+      throw OptionError("shard", e.what());
+    }
+  }
 }
 
 TeleopLog LogSource::open(LogReadReport* report) const {
@@ -289,31 +300,62 @@ nlohmann::json runExportCommand(const ExportCommand& a, const CommandHooks& hook
   options.frame.skeleton = a.overlay == Overlay::kSkeleton;
   options.frame.renderer.lod_ratio = a.lod;
   options.frame.cameras = splitCameras(a.cameras);
-  if (a.first_episode >= 0) options.first_episode = static_cast<std::size_t>(a.first_episode);
+  // The export's logs (with a manifest's tasks) and the run of them this process writes.
+  std::vector<ManifestEntry> logs;
+  if (!a.manifest.empty()) {
+    logs = readManifest(a.manifest);
+  } else {
+    for (const auto& l : a.logs) logs.push_back({l, "", 0});
+  }
+  std::size_t first = 0, end = logs.size();
+  if (!a.shard.empty()) {
+    const ExportShard shard = parseShard(a.shard);
+    first = shard.firstLog(logs.size());
+    end = shard.endLog(logs.size());
+    options.shard = DatasetExportOptions::Shard{shard, first};
+  }
   std::ostream& out = textOut(hooks);
+  if (options.shard)
+    out << "shard " << options.shard->of.index << "/" << options.shard->of.count << ": logs " << first << " to "
+        << (end == first ? first : end - 1) << " of " << logs.size() << (end == first ? " (none)" : "") << "\n";
   std::optional<DatasetExport> dataset;
-  for (std::size_t i = 0; i < a.logs.size(); ++i) {
+  // A shard without logs still writes its (empty) folder: the robot comes from the export's first log.
+  auto open = [&](const std::string& log) {
     ReplayCommand r = a.replay;
-    r.log.log = a.logs[i];
+    r.log.log = log;
     PreparedReplay p = prepareReplay(r, hooks);
     if (a.duration > 0) keepFirstSeconds(p.log, a.duration);
     if (!dataset) dataset.emplace(a.out, p.model, context, options);
-    if (dataset->logDone(i)) {
-      out << "  " << a.logs[i] << ": whole already, kept\n";
-      continue;
+    return p;
+  };
+  if (first == end) open(logs.at(0).log);
+  for (std::size_t i = first; i < end; ++i) {
+    const ManifestEntry& entry = logs[i];
+    const std::string where = a.manifest.empty() ? entry.log : a.manifest + ":" + std::to_string(entry.line);
+    try {
+      PreparedReplay p = open(entry.log);
+      if (dataset->logDone(i - first)) {
+        out << "  " << entry.log << ": whole already, kept\n";
+        continue;
+      }
+      const std::string scene_file = resolveScene(a.scene, p.log);
+      std::optional<twin::TaskScene> scene;
+      if (!scene_file.empty()) scene = twin::loadTaskScene(scene_file);
+      Replay replay(p.model, p.maps, p.calibration, p.options);
+      const Timeline timeline(p.log, a.replay.rate);
+      const ExportSource source{fs::path(entry.log).filename().string(), &replay, &timeline,
+                                scene ? &*scene : nullptr, entry.task};
+      const int n = dataset->addLog(i - first, source, [&](std::size_t done, std::size_t total) {
+        step(hooks, "export " + source.name, done, total);
+      });
+      out << "  " << entry.log << ": " << n << " episode(s) of " << dataset->framesOf(source) << " frames\n";
+    } catch (const std::exception& e) {
+      if (a.manifest.empty()) throw;
+      throw std::runtime_error(where + ": " + e.what());
     }
-    const std::string scene_file = resolveScene(a.scene, p.log);
-    std::optional<twin::TaskScene> scene;
-    if (!scene_file.empty()) scene = twin::loadTaskScene(scene_file);
-    Replay replay(p.model, p.maps, p.calibration, p.options);
-    const Timeline timeline(p.log, a.replay.rate);
-    const ExportSource source{fs::path(a.logs[i]).filename().string(), &replay, &timeline, scene ? &*scene : nullptr};
-    const int n = dataset->addLog(
-        i, source, [&](std::size_t done, std::size_t total) { step(hooks, "export " + source.name, done, total); });
-    out << "  " << a.logs[i] << ": " << n << " episode(s) of " << dataset->framesOf(source) << " frames\n";
   }
   if (dataset) {
-    out << "  joining the episodes into the dataset's files\n";
+    out << (options.shard ? "  marking the shard's episodes whole\n" : "  joining the episodes into the dataset's files\n");
     dataset->finish();
   }
   const auto summary = dataset->summary();

@@ -98,7 +98,8 @@ struct RenderCommand {
 };
 
 struct ExportCommand {
-  std::vector<std::string> logs;
+  std::vector<std::string> logs;  // or, with `manifest` set, none: the manifest's
+  std::string manifest;           // replay/dataset/export_manifest.h
   ReplayCommand replay;  // its log and out unused: logs and out below
   DatasetFormat format = DatasetFormat::kLeRobot;
   std::string out;
@@ -110,7 +111,7 @@ struct ExportCommand {
   VideoCodecChoice video_codec = VideoCodecChoice::kAuto;  // LeRobot's videos
   double lod = 1.0;
   double duration = 0;  // s per log, 0: whole logs
-  long long first_episode = -1;  // >= 0: a shard whose episode 0 is the whole export's episode first_episode
+  std::string shard;     // "I/N": write shard I of N of the export (LeRobot v3.0), for `egotwin merge`
 };
 
 // The range checks of each command's numbers (options.h), the same for the

@@ -4,6 +4,7 @@
 add_library(egotwin_dataset
   aloha_writer.cc
   arrow_schema.cc
+  export_manifest.cc
   feature_stats.cc
   parquet_footer.cc
   parquet_format.cc

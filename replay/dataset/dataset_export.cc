@@ -1,6 +1,13 @@
 #include "replay/dataset/dataset_export.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -51,8 +58,35 @@ void removeTemporaries(const fs::path& dir) {
 
 }  // namespace
 
+// An exclusive hold on a dataset folder while an export writes it (flock:
+// released by the kernel when the process ends, however it ends), so that a
+// retried shard never shares its folder with a writer still running.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) : path_(dir / ".egotwin-export.lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path_.string() + ": cannot create the export's lock: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(dir.string() + ": another egotwin export is writing this folder (" + path_.string() +
+                               " is held); wait for it or stop it");
+    }
+  }
+  ~FolderLock() {
+    ::unlink(path_.c_str());
+    ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
+
 struct DatasetExport::Impl {
   fs::path out;
+  std::unique_ptr<FolderLock> lock;
   std::shared_ptr<const twin::RobotModel> model;
   const render::EglContext* context = nullptr;
   DatasetExportOptions options;
@@ -88,7 +122,10 @@ struct DatasetExport::Impl {
                                                                             : "robot"},
             {"skeleton", options.frame.skeleton},
             {"features", columns->features()}};
-    if (options.first_episode) id["shard"] = {{"first_episode", *options.first_episode}};
+    if (options.shard)
+      id["shard"] = {{"index", options.shard->of.index},
+                     {"count", options.shard->of.count},
+                     {"first_episode", options.shard->first_log * std::size_t(perLog())}};
     return id;
   }
 
@@ -288,7 +325,9 @@ struct DatasetExport::Impl {
     if (T == 0) throw std::runtime_error(source.name + ": no frames to export");
     const auto start = std::chrono::steady_clock::now();
 
-    const std::string task = timeline.log().task.empty() ? source.name : timeline.log().task;
+    const std::string task = !source.task.empty()             ? source.task
+                             : timeline.log().task.empty() ? source.name
+                                                           : timeline.log().task;
     std::vector<Episode> todo = openEpisodes(first, T, task);
     writeFrames(source, picks, todo, progress);
     finishEpisodes(todo, T, source.name);
@@ -306,6 +345,9 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
   I.context = &context;
   I.options = std::move(options);
   if (!(I.options.fps > 0)) throw std::invalid_argument("dataset export: --fps must be positive");
+  if (I.options.shard && I.options.format != DatasetFormat::kLeRobot)
+    throw std::invalid_argument("dataset export: --shard writes LeRobot v3.0 shards for `egotwin merge`; drop --format "
+                                "or give --format lerobot");
   // LeRobot types fps as an integer (DatasetInfo.fps: int, lerobot v0.6.1 datasets/utils.py).
   if (I.options.format != DatasetFormat::kAloha && std::abs(I.options.fps - std::round(I.options.fps)) > 1e-9)
     throw std::invalid_argument("dataset export: --fps " + std::to_string(I.options.fps) +
@@ -324,6 +366,7 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
     I.sizes.push_back({found->width, found->height});
   }
   fs::create_directories(I.out);
+  I.lock = std::make_unique<FolderLock>(I.out);  // before anything of a writer still running is touched
   removeTemporaries(I.out);
   if (I.lerobot()) I.codec = findVideoCodec(I.options.video_codec);
   I.columns = std::make_unique<EpisodeFeatures>(m, I.cameras, I.sizes, I.codec.name, I.fpsJson());
@@ -337,7 +380,8 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
       throw std::runtime_error(out_dir + " holds another export (" + identity_file.filename().string() +
                                " differs in format, fps, robot, cameras, embodiment or features); export into a new "
                                "folder");
-  } else if (!fs::is_empty(I.out)) {
+  } else if (std::any_of(fs::directory_iterator(I.out), fs::directory_iterator(),
+                         [](const fs::directory_entry& e) { return e.path().filename() != ".egotwin-export.lock"; })) {
     throw std::runtime_error(out_dir + " is not empty and holds no egotwin export; export into a new folder");
   }
   twin::writeFileAtomically(identity_file.string(), identity.dump(2) + "\n");
@@ -358,7 +402,22 @@ DatasetExport::DatasetExport(std::string out_dir, std::shared_ptr<const twin::Ro
 DatasetExport::~DatasetExport() = default;
 
 void DatasetExport::finish() {
-  if (impl_->v30) impl_->v30->finish(impl_->tasks);
+  Impl& I = *impl_;
+  if (!I.v30) return;
+  if (!I.options.shard) {
+    I.v30->finish(I.tasks);
+    return;
+  }
+  // A shard: its episodes stay staged; this marks them whole for the merge.
+  const json marker = {{"index", I.options.shard->of.index},
+                       {"count", I.options.shard->of.count},
+                       {"first_episode", I.options.shard->first_log * std::size_t(I.perLog())},
+                       {"episodes", I.episodes.size()},
+                       {"frames", I.frames_total},
+                       {"robot_type", I.options.robot_type.empty() ? I.model->name : I.options.robot_type},
+                       {"fps", I.fpsJson()},
+                       {"features", I.columns->features()}};
+  twin::writeFileAtomically((I.out / "meta" / "egotwin_shard.json").string(), marker.dump(2) + "\n");
 }
 
 int DatasetExport::episodesPerLog() const { return impl_->perLog(); }

@@ -25,6 +25,7 @@
 
 #include "render/egl_context.h"
 #include "replay/dataset/dataset_choices.h"
+#include "replay/dataset/export_manifest.h"
 #include "replay/dataset/render_job.h"
 #include "replay/pipeline/replay_engine.h"
 #include "replay/log/timeline.h"
@@ -41,10 +42,16 @@ struct DatasetExportOptions {
   // overlay, renderer options. `human` is set by the export itself.
   FrameRenderOptions frame;
   std::string robot_type;  // info.json robot_type; empty: the model's name
-  // Set: this export is a shard of a larger one, its episode 0 being that
-  // one's episode `first_episode` (recorded in meta/egotwin_export.json;
-  // `egotwin merge` orders shards by it).
-  std::optional<std::size_t> first_episode;
+  // Set (LeRobot v3.0 only): this export is shard `of` of a larger one,
+  // whose log number `first_log` is this one's log 0. Its episodes stay
+  // staged, meta/egotwin_shard.json marking them whole, for `egotwin merge`
+  // to join with the other shards' into the files a single export would
+  // have written (docs/scale-out.md).
+  struct Shard {
+    ExportShard of;
+    std::size_t first_log = 0;
+  };
+  std::optional<Shard> shard;
 };
 
 // The replay frames a dataset at `fps` takes from a replay of `frames`
@@ -60,6 +67,7 @@ struct ExportSource {
   Replay* replay = nullptr;                // runs `model`
   const Timeline* timeline = nullptr;
   const twin::TaskScene* scene = nullptr;  // may be null
+  std::string task;                        // the episodes' task; empty: the log's own, else its name
 };
 
 // A dataset folder being written. Opening one that holds a dataset from the
@@ -89,7 +97,8 @@ class DatasetExport {
              const std::function<void(std::size_t, std::size_t)>& progress = {});
 
   // After the last log: LeRobot v3.0 joins the staged episodes into its
-  // files and writes meta/ (the other formats are whole after each log).
+  // files and writes meta/, a shard marks its staged episodes whole (the
+  // other formats are whole after each log).
   void finish();
 
   // Dataset frames a source gives per episode, at the export's fps.

@@ -11,6 +11,7 @@
 #include "replay/dataset/episode_features.h"
 #include "replay/dataset/feature_stats.h"
 #include "replay/dataset/lerobot_v30_meta.h"
+#include "replay/dataset/lerobot_v30_writer.h"
 #include "replay/dataset/parquet_reader.h"
 #include "replay/dataset/parquet_writer.h"
 #include "twin/atomic_file.h"
@@ -31,7 +32,6 @@ struct Source {
   std::vector<std::string> cameras;  // from the identity, in video order
   std::vector<EpisodeLayout> episodes;
   json stats;
-  long long first_episode = -1;  // a shard's recorded global index of its episode 0; -1: not a shard
 };
 
 Source loadSource(const std::string& dir) {
@@ -48,7 +48,6 @@ Source loadSource(const std::string& dir) {
   } catch (const json::exception&) {
     throw std::runtime_error((meta / "egotwin_export.json").string() + ": field 'cameras' missing or not a list");
   }
-  if (s.identity.contains("shard")) s.first_episode = s.identity["shard"].value("first_episode", -1LL);
   std::ifstream in(meta / "egotwin_episodes.jsonl");
   if (!in) throw std::runtime_error((meta / "egotwin_episodes.jsonl").string() + ": cannot read");
   std::size_t line_no = 0;
@@ -80,30 +79,6 @@ void checkAlike(const Source& first, const Source& other) {
                              first.root.string());
 }
 
-// Shards of one export in their recorded order, checked to be contiguous;
-// independent exports as given.
-std::vector<Source> ordered(std::vector<Source> sources) {
-  const bool shards = std::all_of(sources.begin(), sources.end(), [](const Source& s) { return s.first_episode >= 0; });
-  if (!shards) return sources;
-  auto sans_shard = [](json id) {
-    id.erase("shard");
-    return id;
-  };
-  for (const auto& s : sources)
-    if (sans_shard(s.identity) != sans_shard(sources[0].identity))
-      throw std::runtime_error(s.root.string() + ": a shard of another export than " + sources[0].root.string());
-  std::stable_sort(sources.begin(), sources.end(),
-                   [](const Source& a, const Source& b) { return a.first_episode < b.first_episode; });
-  long long next = 0;
-  for (const auto& s : sources) {
-    if (s.first_episode != next)
-      throw std::runtime_error(s.root.string() + ": its shard starts at episode " + std::to_string(s.first_episode) +
-                               ", expected " + std::to_string(next) + " (a shard is missing or given twice)");
-    next += static_cast<long long>(s.episodes.size());
-  }
-  return sources;
-}
-
 // Rewrites one data file's episode_index, index and task_index columns.
 void copyDataFile(const fs::path& from, const fs::path& to, std::size_t episode_offset, std::size_t frame_offset,
                   const std::vector<std::int64_t>& task_map) {
@@ -124,6 +99,178 @@ void copyDataFile(const fs::path& from, const fs::path& to, std::size_t episode_
   out.close();
 }
 
+
+// ---- shards of one export ----
+
+// One shard folder: its identity, its marker and its staged episodes.
+struct Shard {
+  fs::path root;
+  json identity;  // without its "shard" field
+  json marker;    // meta/egotwin_shard.json
+  std::size_t index = 0, count = 0, first_episode = 0;
+  std::vector<StagedEpisode> episodes;
+};
+
+bool isShard(const std::string& dir) { return fs::exists(fs::path(dir) / "meta" / "egotwin_shard.json"); }
+
+Shard loadShard(const std::string& dir) {
+  Shard s;
+  s.root = dir;
+  const fs::path id_file = s.root / "meta" / "egotwin_export.json", marker_file = s.root / "meta" / "egotwin_shard.json";
+  s.identity = readJson(id_file);
+  s.marker = readJson(marker_file);
+  try {
+    const json& shard = s.identity.at("shard");
+    s.index = shard.at("index").get<std::size_t>();
+    s.count = shard.at("count").get<std::size_t>();
+    s.first_episode = shard.at("first_episode").get<std::size_t>();
+  } catch (const json::exception& e) {
+    throw std::runtime_error(id_file.string() + ": field 'shard' is not an egotwin shard's (" + e.what() + ")");
+  }
+  for (const char* field : {"index", "count", "first_episode"})
+    if (s.marker.value(field, json()) != s.identity["shard"][field])
+      throw std::runtime_error(marker_file.string() + ": field '" + field + "' differs from " + id_file.string());
+  s.identity.erase("shard");
+  std::size_t cameras = 0;
+  try {
+    cameras = s.identity.at("cameras").size();
+  } catch (const json::exception&) {
+    throw std::runtime_error(id_file.string() + ": field 'cameras' missing");
+  }
+  const std::size_t n = s.marker.value("episodes", std::size_t(0));
+  for (std::size_t e = 0; e < n; ++e) {
+    const fs::path ep = leRobotV30StagingDir(s.root, e) / "episode.json";
+    if (!fs::exists(ep))
+      throw std::runtime_error(s.root.string() + ": episode " + std::to_string(e) + " of " + std::to_string(n) +
+                               " is not staged (" + ep.string() + " is missing)");
+    s.episodes.push_back(stagedEpisodeFromJson(readJson(ep), ep, cameras));
+  }
+  return s;
+}
+
+// All N shards, each once, in shard order, their episodes contiguous.
+std::vector<Shard> orderedShards(std::vector<Shard> shards) {
+  const Shard& first = shards.front();
+  for (const Shard& s : shards) {
+    if (s.identity != first.identity)
+      throw std::runtime_error(s.root.string() + ": a shard of another export than " + first.root.string() +
+                               " (meta/egotwin_export.json differs)");
+    if (s.count != first.count)
+      throw std::runtime_error(s.root.string() + ": shard " + std::to_string(s.index) + " of " +
+                               std::to_string(s.count) + ", but " + first.root.string() + " is one of " +
+                               std::to_string(first.count));
+  }
+  std::vector<const Shard*> by_index(first.count, nullptr);
+  for (const Shard& s : shards) {
+    if (by_index[s.index])
+      throw std::runtime_error("shard " + std::to_string(s.index) + " of " + std::to_string(s.count) +
+                               " is given twice: " + by_index[s.index]->root.string() + " and " + s.root.string());
+    by_index[s.index] = &s;
+  }
+  std::string missing;
+  for (std::size_t i = 0; i < by_index.size(); ++i)
+    if (!by_index[i]) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+  if (!missing.empty())
+    throw std::runtime_error("merge: shard(s) " + missing + " of " + std::to_string(first.count) +
+                             " missing; give every shard's folder");
+  std::vector<Shard> out;
+  std::size_t next = 0;
+  for (const Shard* s : by_index) {
+    if (s->first_episode != next)
+      throw std::runtime_error(s->root.string() + ": its episodes start at " + std::to_string(s->first_episode) +
+                               ", the shards before it end at " + std::to_string(next));
+    next += s->episodes.size();
+    out.push_back(*s);
+  }
+  return out;
+}
+
+// Stages one shard episode under `root` as the single export would have:
+// its rows' episode_index, index and task_index global, their statistics
+// with them.
+StagedEpisode restage(const Shard& shard, std::size_t local, std::size_t episode, std::size_t first_index,
+                      std::size_t task, const std::vector<std::string>& cameras, const fs::path& root) {
+  StagedEpisode s = shard.episodes[local];
+  const fs::path from = leRobotV30StagingDir(shard.root, local), to = leRobotV30StagingDir(root, episode);
+  fs::create_directories(to);
+  const ParquetTable table = readParquet((from / "data.parquet").string());
+  if (table.rows() != s.length)
+    throw std::runtime_error((from / "data.parquet").string() + ": " + std::to_string(table.rows()) +
+                             " rows, episode.json says " + std::to_string(s.length));
+  const std::size_t ei = table.schema.indexOf("episode_index"), ii = table.schema.indexOf("index"),
+                    ti = table.schema.indexOf("task_index");
+  FeatureColumn episodes(StatType::kInt64, {}), indices(StatType::kInt64, {}), tasks(StatType::kInt64, {});
+  {
+    ParquetWriter out((to / "data.parquet").string(), table.schema, table.writeOptions());
+    for (std::size_t r = 0; r < table.rows(); ++r) {
+      std::vector<ParquetValue> row = table.row(r);
+      row[ei] = std::int64_t(episode);
+      row[ii] = std::int64_t(first_index + r);
+      row[ti] = std::int64_t(task);
+      out.appendRow(row);
+      episodes.add(double(episode));
+      indices.add(double(first_index + r));
+      tasks.add(double(task));
+    }
+    out.close();
+  }
+  for (const auto& c : cameras) fs::copy_file(from / (c + ".mp4"), to / (c + ".mp4"));
+  s.stats["episode_index"] = episodes.compute(LeRobotStatsVersion::kV30).toJson();
+  s.stats["index"] = indices.compute(LeRobotStatsVersion::kV30).toJson();
+  s.stats["task_index"] = tasks.compute(LeRobotStatsVersion::kV30).toJson();
+  s.first_index = first_index;
+  s.data_bytes = fs::file_size(to / "data.parquet");
+  const std::size_t offset = episode - local;
+  s.record["episode_index"] = episode;
+  if (s.record.contains("paired_episode_index") && !s.record["paired_episode_index"].is_null())
+    s.record["paired_episode_index"] = s.record["paired_episode_index"].get<std::size_t>() + offset;
+  twin::writeFileAtomically((to / "episode.json").string(), stagedEpisodeJson(s).dump() + "\n");
+  return s;
+}
+
+json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_root, const fs::path& root) {
+  std::vector<Shard> loaded;
+  for (const auto& dir : inputs) loaded.push_back(loadShard(dir));
+  const std::vector<Shard> shards = orderedShards(std::move(loaded));
+  const json& identity = shards.front().identity;
+  const json& marker = shards.front().marker;
+  const auto cameras = identity.at("cameras").get<std::vector<std::string>>();
+
+  // Episodes in global order; tasks in order of first use, as one export numbers them.
+  std::vector<std::string> tasks;
+  std::size_t episode = 0, frames = 0;
+  ParquetSchema schema;
+  for (const Shard& shard : shards)
+    for (std::size_t e = 0; e < shard.episodes.size(); ++e, ++episode) {
+      const json& record = shard.episodes[e].record;
+      std::string text;
+      try {
+        text = record.at("tasks").at(0).get<std::string>();
+      } catch (const json::exception&) {
+        throw std::runtime_error((leRobotV30StagingDir(shard.root, e) / "episode.json").string() +
+                                 ": field 'record.tasks' is not a list of one task");
+      }
+      auto pos = std::find(tasks.begin(), tasks.end(), text);
+      if (pos == tasks.end()) pos = tasks.insert(tasks.end(), text);
+      const StagedEpisode s =
+          restage(shard, e, episode, frames, std::size_t(pos - tasks.begin()), cameras, root);
+      if (episode == 0) schema = readParquet((leRobotV30StagingDir(root, 0) / "data.parquet").string()).schema;
+      frames += s.length;
+    }
+  if (episode == 0) throw std::runtime_error("merge: the shards hold no episode");
+
+  const LeRobotInfo info{marker.value("robot_type", ""), marker.at("fps"), cameras.size(), marker.at("features")};
+  LeRobotV30Writer writer(root, schema, cameras, info.fps.get<double>(), info);
+  writer.load([](const json&) {});
+  writer.finish(tasks);
+  twin::writeFileAtomically((root / "meta" / "egotwin_export.json").string(), identity.dump(2) + "\n");
+  std::error_code ec;
+  fs::remove(final_root, ec);  // an empty folder given as the destination
+  fs::rename(root, final_root);
+  return {{"episodes", episode}, {"frames", frames}, {"tasks", tasks.size()}, {"datasets", inputs.size()},
+          {"shards", shards.front().count}, {"out", final_root.string()}};
+}
+
 }  // namespace
 
 json mergeDatasets(const std::vector<std::string>& inputs, const std::string& out) {
@@ -131,17 +278,31 @@ json mergeDatasets(const std::vector<std::string>& inputs, const std::string& ou
   std::error_code ec;
   if (fs::exists(out) && !fs::is_empty(out))
     throw std::runtime_error(out + " exists and is not empty; merge into a new folder");
+  // Built beside its place, renamed when whole.
+  const fs::path final_root = fs::absolute(out);
+  const fs::path root = final_root.parent_path() / (final_root.filename().string() + ".part-" + std::to_string(getpid()));
+  fs::remove_all(root, ec);
+
+  const std::size_t shards = std::count_if(inputs.begin(), inputs.end(), isShard);
+  if (shards > 0) {
+    if (shards != inputs.size())
+      throw std::runtime_error("merge: give either the shards of one export or finished exports, not both (" +
+                               std::to_string(shards) + " of the " + std::to_string(inputs.size()) +
+                               " folders are shards)");
+    try {
+      return mergeShards(inputs, final_root, root);
+    } catch (...) {
+      fs::remove_all(root, ec);
+      throw;
+    }
+  }
+
   std::vector<Source> sources;
   for (const auto& dir : inputs) {
     sources.push_back(loadSource(dir));
     checkAlike(sources.front(), sources.back());
   }
-  sources = ordered(std::move(sources));
 
-  // Built beside its place, renamed when whole.
-  const fs::path final_root = fs::absolute(out);
-  const fs::path root = final_root.parent_path() / (final_root.filename().string() + ".part-" + std::to_string(getpid()));
-  fs::remove_all(root, ec);
   LeRobotV30Meta merged;
   const Source& first = sources.front();
   merged.info = LeRobotInfo{first.info.value("robot_type", ""), first.info.at("fps"), first.cameras.size(),

@@ -27,7 +27,9 @@ std::string padded(std::size_t v, int width) {
   return s;
 }
 
-StagedEpisode stagedFromJson(const json& j, const fs::path& where, std::size_t cameras) {
+}  // namespace
+
+StagedEpisode stagedEpisodeFromJson(const json& j, const fs::path& where, std::size_t cameras) {
   try {
     StagedEpisode s;
     s.record = j.at("record");
@@ -45,14 +47,16 @@ StagedEpisode stagedFromJson(const json& j, const fs::path& where, std::size_t c
   }
 }
 
-json stagedToJson(const StagedEpisode& s) {
+json stagedEpisodeJson(const StagedEpisode& s) {
   return {{"record", s.record},         {"stats", s.stats},
           {"first_index", s.first_index}, {"length", s.length},
           {"data_bytes", s.data_bytes},   {"video_bytes", s.video_bytes},
           {"video_seconds", s.video_seconds}};
 }
 
-}  // namespace
+fs::path leRobotV30StagingDir(const fs::path& root, std::size_t e) {
+  return root / ".staging" / ("episode_" + padded(e, 6));
+}
 
 ChunkFile nextChunkFile(ChunkFile at, std::size_t chunk_size) {
   if (at.file + 1 >= chunk_size) return {at.chunk + 1, 0};
@@ -84,9 +88,12 @@ LeRobotV30Writer::LeRobotV30Writer(fs::path root, ParquetSchema schema, std::vec
     throw std::invalid_argument("LeRobot v3.0: file size caps and files per chunk must be positive");
 }
 
-fs::path LeRobotV30Writer::stagingDir(std::size_t e) const {
-  return root_ / ".staging" / ("episode_" + padded(e, 6));
-}
+LeRobotV30Writer::LeRobotV30Writer(fs::path root, ParquetSchema schema, std::vector<std::string> cameras, double fps,
+                                   LeRobotInfo info, LeRobotV30Limits limits)
+    : LeRobotV30Writer(std::move(root), std::move(schema), std::move(cameras), {}, VideoCodec{}, fps, std::move(info),
+                       limits) {}
+
+fs::path LeRobotV30Writer::stagingDir(std::size_t e) const { return leRobotV30StagingDir(root_, e); }
 
 EpisodeFiles LeRobotV30Writer::stagedFiles(std::size_t e) const {
   EpisodeFiles files{stagingDir(e) / "data.parquet", {}};
@@ -127,7 +134,7 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
     fs::remove(root_ / file, ec);
   std::size_t e = 0;
   for (; fs::exists(stagingDir(e) / "episode.json"); ++e) {
-    staged_.push_back(stagedFromJson(readMetaJson(stagingDir(e) / "episode.json"), stagingDir(e) / "episode.json",
+    staged_.push_back(stagedEpisodeFromJson(readMetaJson(stagingDir(e) / "episode.json"), stagingDir(e) / "episode.json",
                                      cameras_.size()));
     kept(staged_.back().record);
   }
@@ -144,6 +151,7 @@ void LeRobotV30Writer::load(const std::function<void(const json& record)>& kept)
 std::unique_ptr<LeRobotEpisode> LeRobotV30Writer::beginEpisode(std::size_t index, std::size_t length,
                                                                std::size_t first_index, std::size_t task) {
   if (finished_) throw std::logic_error(root_.string() + ": the dataset is finished; merge exports instead");
+  if (sizes_.size() != cameras_.size()) throw std::logic_error("LeRobot v3.0: a writer that only joins begins no episode");
   if (index < staged_.size())
     throw std::logic_error("LeRobot v3.0: episode " + std::to_string(index) + " is staged already");
   std::error_code ec;
@@ -169,7 +177,7 @@ void LeRobotV30Writer::endEpisode(LeRobotEpisode& episode, const json& record, s
     s.video_bytes.push_back(fs::file_size(v));
     s.video_seconds.push_back(probeMp4(v.string()).seconds);
   }
-  twin::writeFileAtomically((stagingDir(staged_.size()) / "episode.json").string(), stagedToJson(s).dump() + "\n");
+  twin::writeFileAtomically((stagingDir(staged_.size()) / "episode.json").string(), stagedEpisodeJson(s).dump() + "\n");
   staged_.push_back(std::move(s));
 }
 

@@ -84,11 +84,24 @@ struct EpisodeLayout;  // lerobot_v30_meta.h
 std::vector<EpisodeLayout> layOutEpisodes(const std::vector<StagedEpisode>& staged, std::size_t cameras,
                                           const LeRobotV30Limits& limits);
 
+// The staging folder of episode `index` under a dataset root:
+// .staging/episode_NNNNNN/ with data.parquet, <camera>.mp4 per camera and,
+// last, episode.json.
+std::filesystem::path leRobotV30StagingDir(const std::filesystem::path& root, std::size_t index);
+// episode.json's content, and back; fromJson throws std::runtime_error naming `where`.
+nlohmann::json stagedEpisodeJson(const StagedEpisode& s);
+StagedEpisode stagedEpisodeFromJson(const nlohmann::json& j, const std::filesystem::path& where, std::size_t cameras);
+
 class LeRobotV30Writer {
  public:
   LeRobotV30Writer(std::filesystem::path root, ParquetSchema schema, std::vector<std::string> cameras,
                    std::vector<std::pair<int, int>> sizes, VideoCodec codec, double fps, LeRobotInfo info,
                    LeRobotV30Limits limits = {});
+  // A writer that only joins what lies staged under `root` already (`egotwin
+  // merge` stages the episodes of shards there): no episode begins, so no
+  // frame sizes or codec.
+  LeRobotV30Writer(std::filesystem::path root, ParquetSchema schema, std::vector<std::string> cameras, double fps,
+                   LeRobotInfo info, LeRobotV30Limits limits = {});
 
   // What a resumed export keeps, in episode order: a finished dataset's
   // episodes (from meta/), else the whole staged ones (a partly staged

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 extern "C" {
+#include <libavutil/log.h>
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/dict.h>
@@ -45,6 +46,9 @@ struct PacketFree {
 
 Input openInput(const std::string& path, const std::string& shown, const AVInputFormat* format = nullptr,
                 AVDictionary** options = nullptr) {
+  // libav's "info" level has the decoders' banners and the muxer's passes;
+  // warnings and errors still show (as video_writer.cc sets it).
+  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_WARNING);
   AVFormatContext* c = nullptr;
   const int r = avformat_open_input(&c, path.c_str(), format, options);
   if (r < 0) throw std::runtime_error(shown + ": cannot open it as a video (" + avError(r) + ")");

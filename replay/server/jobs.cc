@@ -111,6 +111,7 @@ struct JobSpec {
   std::vector<std::string> logs;  // absolute
   std::string robot;
   nlohmann::json options;
+  const RayBackend* ray = nullptr;  // set: an export runs on this cluster
 };
 
 using JobCommand = std::function<nlohmann::json(const std::string& out, const CommandHooks&)>;
@@ -217,6 +218,11 @@ JobCommand exportJob(const JobSpec& s) {
   r.read("duration", c.duration);
   r.finish();
   check(c);
+  if (s.ray) {
+    if (c.format != DatasetFormat::kLeRobot)
+      throw RequestError(400, "options.format: the server's Ray backend writes LeRobot v3.0 (lerobot) only");
+    return [c, ray = *s.ray](const std::string& out, const CommandHooks& h) { return runExportOnRay(c, out, h, ray); };
+  }
   return [c](const std::string& out, const CommandHooks& h) mutable {
     c.out = out;
     return runExportCommand(c, h);
@@ -242,8 +248,9 @@ const JobKind& kindOf(const std::string& name) {
   throw RequestError(400, "kind: '" + name + "' is not one of replay, audit, render, export");
 }
 
-JobSpec specOf(const nlohmann::json& request, const fs::path& data_root) {
+JobSpec specOf(const nlohmann::json& request, const fs::path& data_root, const JobRunnerOptions& runner) {
   JobSpec s;
+  if (runner.ray) s.ray = &*runner.ray;
   auto addLog = [&](const nlohmann::json& v, const std::string& field) {
     if (!v.is_string()) throw RequestError(400, field + ": expected a path relative to the data root");
     try {
@@ -403,7 +410,7 @@ nlohmann::json JobRunner::submit(const nlohmann::json& request) {
       throw RequestError(400, key + ": unknown field; known: kind, log, logs, robot, options");
   if (!request.contains("kind") || !request["kind"].is_string()) throw RequestError(400, "kind: required (a string)");
   const JobKind& kind = kindOf(request["kind"].get<std::string>());
-  kind.build(specOf(request, data_root_));  // checks everything before queueing
+  kind.build(specOf(request, data_root_, options_));  // checks everything before queueing
   auto job = std::make_shared<Job>();
   job->id = newId();
   job->kind = kind.name;
@@ -529,7 +536,7 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
   nlohmann::json summary;
   try {
     fs::create_directories(dir / "out");
-    const JobCommand command = kindOf(job->kind).build(specOf(job->request, data_root_));
+    const JobCommand command = kindOf(job->kind).build(specOf(job->request, data_root_, options_));
     summary = command((dir / "out").string(), hooks);
   } catch (const CommandCancelled&) {
     state = "cancelled";

@@ -21,11 +21,14 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "replay/server/ray_backend.h"
 
 namespace egotwin::replay {
 
@@ -43,6 +46,8 @@ struct JobRunnerOptions {
   std::string state_dir;  // holds jobs/ID.json and jobs/ID/
   std::string data_root;  // job logs are named relative to it
   int workers = 1;        // threads running jobs; 0: jobs stay queued
+  // Set: export jobs run on this Ray cluster (ray_backend.h), the others here.
+  std::optional<RayBackend> ray;
 };
 
 // What a runner found of an earlier run in its state folder.

@@ -16,6 +16,7 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   jo.state_dir = im.options.state_dir;
   jo.data_root = im.options.data_root;
   jo.workers = im.options.workers;
+  jo.ray = im.options.ray;
   im.jobs = std::make_unique<JobRunner>(jo);
   // CivetWeb on loopback, reached only through the front door: whole
   // requests only, so its threads never wait on a slow client; one thread

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "replay/server/jobs.h"
@@ -35,6 +36,7 @@ struct ServerOptions {
   int http_threads = 32;                  // CivetWeb's threads for plain requests
   int max_streams = 100;                  // open streams (each holds a thread of its own); beyond: 503
   double header_timeout_s = 2;            // a request head not whole by then: dropped
+  std::optional<RayBackend> ray;          // set: export jobs run on a Ray cluster (ray_backend.h)
 };
 
 class Server {

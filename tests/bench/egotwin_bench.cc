@@ -135,6 +135,23 @@ json benchPeers() {
   return r.out;
 }
 
+// Exports sharded over a local Ray (tests/bench/scale_bench.py), in the
+// package's venv, where the launcher egotwin.ray and ray are.
+json benchScale() {
+  const char* env = std::getenv("EGOTWIN_PACKAGE_PYTHON");
+  const std::string python = env && *env ? env : EGOTWIN_PACKAGE_PYTHON_DEFAULT;
+  std::string command = egotwin::test::shellQuote(python) + " " +
+                        egotwin::test::shellQuote(std::string(EGOTWIN_BENCH_SOURCE_DIR) + "/scale_bench.py") + " " +
+                        egotwin::test::shellQuote(egotwin::test::egotwinBinary()) + " " +
+                        egotwin::test::shellQuote(egotwin::test::assetsDir() + "/logs");
+  if (std::getenv("EGOTWIN_BENCH_QUICK")) command += " --quick";
+  ScriptJson r = runJsonScript(command);
+  if (!r.parsed || r.status != 0)
+    return {{"error", "scale_bench.py failed (" + std::to_string(r.status) + ", python " + python +
+                          "; run scripts/python-envs.sh BUILD_DIR): " + r.output.substr(0, 4000)}};
+  return r.out;
+}
+
 }  // namespace egotwin::bench
 
 int main(int argc, char** argv) {
@@ -146,6 +163,7 @@ int main(int argc, char** argv) {
       {"audit", egotwin::bench::benchAudit},
       {"stream", egotwin::bench::benchStream},
       {"peers", egotwin::bench::benchPeers},
+      {"scale", egotwin::bench::benchScale},
 #if EGOTWIN_HAVE_EGL
       {"render", egotwin::bench::benchRender},
       {"export", egotwin::bench::benchExport},

@@ -74,7 +74,7 @@ json measure(const render::EglContext& context, rp::DatasetFormat format, rp::Em
   options.fps = 30;
   options.embodiment = embodiment;
   rp::DatasetExport dataset((dir.path() / "ds").string(), rig.model, context, options);
-  const rp::ExportSource source{"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene};
+  const rp::ExportSource source{"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene, ""};
   const auto start = Clock::now();
   const int episodes = dataset.addLog(0, source);
   dataset.finish();
@@ -107,7 +107,7 @@ json randomFrameDecode(const render::EglContext& context) {
     rp::DatasetExportOptions options;
     options.frame.cameras = {"ego"};
     rp::DatasetExport dataset(root, rig.model, context, options);
-    dataset.addLog(0, {"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene});
+    dataset.addLog(0, {"tomato_sorting", &rig.replay, &rig.timeline, &rig.scene, ""});
     dataset.finish();
   }
   std::string out;

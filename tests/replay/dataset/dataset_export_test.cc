@@ -151,7 +151,7 @@ TEST(DatasetExport, LeRobotRobotAndHumanEpisodesReadBack) {
   {
     DatasetExport ds(out.string(), fx.model, context, options);
     auto replay = fx.replay();
-    const ExportSource source{"short.jsonl", replay.get(), &timeline, nullptr};
+    const ExportSource source{"short.jsonl", replay.get(), &timeline, nullptr, ""};
     EXPECT_EQ(ds.addLog(0, source), 2);
     EXPECT_TRUE(ds.logDone(0));
     EXPECT_EQ(ds.addLog(0, source), 0);  // whole already
@@ -190,7 +190,7 @@ TEST(DatasetExport, AlohaEpisodesReadBackWithH5py) {
   {
     DatasetExport ds(out.string(), fx.model, context, options);
     auto replay = fx.replay();
-    EXPECT_EQ(ds.addLog(0, ExportSource{"short.jsonl", replay.get(), &timeline, nullptr}), 2);
+    EXPECT_EQ(ds.addLog(0, ExportSource{"short.jsonl", replay.get(), &timeline, nullptr, ""}), 2);
   }
   const std::string script = dir.write("read.py", R"(import h5py, json, sys
 out = {}

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -55,17 +56,15 @@ std::vector<std::string> filesUnder(const fs::path& root) {
 }
 
 // A robot + human export of the 2 s fixture at 10 fps, two cameras.
-void exportBoth(const Fixture& fx, const Timeline& timeline, const fs::path& out, std::size_t first_episode = 0,
-                bool shard = false) {
+void exportBoth(const Fixture& fx, const Timeline& timeline, const fs::path& out) {
   const render::EglContext context;
   DatasetExportOptions options;
   options.fps = 10;
   options.embodiment = EmbodimentChoice::kBoth;
   options.frame.cameras = {"ego", "right_wrist"};
-  if (shard) options.first_episode = first_episode;
   DatasetExport ds(out.string(), fx.model, context, options);
   auto replay = fx.replay();
-  const ExportSource source{"short.jsonl", replay.get(), &timeline, nullptr};
+  const ExportSource source{"short.jsonl", replay.get(), &timeline, nullptr, ""};
   EXPECT_EQ(ds.addLog(0, source), 2);
   ds.finish();
 }
@@ -235,7 +234,7 @@ TEST(DatasetMerge, IndependentExportsAppendInTheOrderGiven) {
     options.frame.cameras = {"ego", "right_wrist"};
     DatasetExport ds((dir.path() / "c").string(), fx.model, context, options);
     auto replay = fx.replay();
-    ds.addLog(0, ExportSource{"short.jsonl", replay.get(), &timeline, nullptr});
+    ds.addLog(0, ExportSource{"short.jsonl", replay.get(), &timeline, nullptr, ""});
     ds.finish();
   }
   try {
@@ -248,28 +247,76 @@ TEST(DatasetMerge, IndependentExportsAppendInTheOrderGiven) {
   EXPECT_THROW(mergeDatasets({(dir.path() / "a").string()}, ab.string()), std::runtime_error) << "not empty";
 }
 
-TEST(DatasetMerge, ShardsKeepTheirRecordedIndicesWhateverTheOrder) {
+// Three short logs of two tasks in a manifest (the third's task given
+// there), exported whole and as 1, 2 and 4 shards (shard 0 of 4 gets no
+// log), merged in an order other than the shards'.
+TEST(DatasetMerge, ShardsJoinToTheSingleExportsBytes) {
   EGOTWIN_REQUIRE_EGL();
-  const Fixture fx(1.0);
-  const Timeline timeline(fx.log, 100);
   test::TempDir dir;
-  exportBoth(fx, timeline, dir.path() / "s0", 0, true);
-  exportBoth(fx, timeline, dir.path() / "s1", 2, true);
-  mergeDatasets({(dir.path() / "s1").string(), (dir.path() / "s0").string()}, (dir.path() / "m").string());
-  std::string skip;
-  const json first = readParquet((dir.path() / "m/data/chunk-000/file-000.parquet").string(), skip);
-  if (!skip.empty()) GTEST_SKIP() << skip;
-  EXPECT_EQ(column(first, "episode_index")[0], "0");
-  EXPECT_EQ(slurp(dir.path() / "m/videos/observation.images.ego/chunk-000/file-000.mp4"),
-            slurp(dir.path() / "s0/videos/observation.images.ego/chunk-000/file-000.mp4"));
-  // A gap between shards is refused.
-  exportBoth(fx, timeline, dir.path() / "s3", 6, true);
-  try {
-    mergeDatasets({(dir.path() / "s0").string(), (dir.path() / "s3").string()}, (dir.path() / "g").string());
-    FAIL() << "merged shards with a gap";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("expected 2"), std::string::npos) << e.what();
+  std::string manifest_text = "# three logs\n";
+  const SynthScenario scenarios[] = {SynthScenario::kTomatoSorting, SynthScenario::kBoxing,
+                                     SynthScenario::kTomatoSorting};
+  for (int i = 0; i < 3; ++i) {
+    SynthOptions o;
+    o.scenario = scenarios[i];
+    o.duration_s = 0.8;
+    o.seed = unsigned(i + 1);
+    const std::string name = "log " + std::to_string(i) + ".jsonl";  // a space: the manifest quotes it
+    writeLog(synthesizeLog(o), (dir.path() / name).string());
+    manifest_text += "\"" + name + "\"" + (i == 2 ? "  sort the tomatoes, given in the manifest" : "") + "\n";
   }
+  std::ofstream(dir.path() / "manifest.txt") << manifest_text;
+  auto exportCommand = [&](const std::string& out, const std::string& shard) {
+    return "cd " + test::shellQuote(dir.path().string()) + " && " + test::shellQuote(test::egotwinBinary()) +
+           " export --manifest manifest.txt --robot r1pro_tesollo --fps 10 --cameras ego --embodiment both --out " +
+           test::shellQuote(out) + (shard.empty() ? "" : " --shard " + shard) + " 2>&1";
+  };
+  std::string out;
+  ASSERT_EQ(test::run(exportCommand("whole", ""), out), 0) << out;
+  const fs::path whole = dir.path() / "whole";
+  const auto files = filesUnder(whole);
+  const json info = json::parse(slurp(whole / "meta/info.json"));
+  EXPECT_EQ(info["total_episodes"], 6);
+  EXPECT_EQ(info["total_tasks"], 3);
+
+  for (std::size_t n : {1u, 2u, 4u}) {
+    std::vector<std::string> shards;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string name = "s" + std::to_string(n) + "-" + std::to_string(i);
+      ASSERT_EQ(test::run(exportCommand(name, std::to_string(i) + "/" + std::to_string(n)), out), 0) << out;
+      if (n == 4 && i == 0) {
+        EXPECT_NE(out.find("(none)"), std::string::npos) << "shard 0 of 4 gets none of the 3 logs: " << out;
+      }
+      EXPECT_TRUE(fs::exists(dir.path() / name / "meta/egotwin_shard.json")) << name;
+      EXPECT_FALSE(fs::exists(dir.path() / name / "meta/info.json")) << name << ": a shard is joined by the merge";
+      shards.push_back((dir.path() / name).string());
+    }
+    std::reverse(shards.begin(), shards.end());  // any order
+    if (n == 4) std::swap(shards[1], shards[2]);
+    const fs::path merged = dir.path() / ("m" + std::to_string(n));
+    const json summary = mergeDatasets(shards, merged.string());
+    EXPECT_EQ(summary["episodes"], 6);
+    EXPECT_EQ(filesUnder(merged), files) << n << " shards";
+    for (const auto& f : files) EXPECT_TRUE(slurp(whole / f) == slurp(merged / f)) << n << " shards: " << f << " differs";
+  }
+
+  // A missing shard, a shard given twice and a shard of another export are
+  // refused, naming them; nothing is left behind.
+  auto refused = [&](const std::vector<std::string>& inputs, const std::string& says) {
+    const fs::path target = dir.path() / "refused";
+    try {
+      mergeDatasets(inputs, target.string());
+      ADD_FAILURE() << "merged " << inputs.size() << " folders";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(target));
+  };
+  const std::string s0 = (dir.path() / "s2-0").string(), s1 = (dir.path() / "s2-1").string();
+  refused({s0}, "shard(s) 1 of 2 missing");
+  refused({s0, s0, s1}, "given twice");
+  refused({s0, (dir.path() / "s4-1").string()}, "of 4");
+  refused({s0, whole.string()}, "not both");
 }
 
 }  // namespace

@@ -49,6 +49,7 @@ add_executable(egotwin_tests
   replay/cli/embedded_agreement_test.cc
   replay/cli/cli_replay_test.cc
   replay/log/log_io_test.cc
+  replay/dataset/export_manifest_test.cc
   replay/dataset/parquet_writer_test.cc
   replay/dataset/feature_stats_test.cc
   replay/dataset/parquet_readback_test.cc

@@ -9,15 +9,20 @@ runs `python -m egotwin.ray export` over the bundled logs in 4 shards, kills
 the Ray worker process of one shard mid-shard (SIGKILL, once that shard has
 started writing), and compares the merged dataset with a single-process
 `egotwin export` of the same manifest, file for file and byte for byte.
-The launcher must say which shard it retried. Exits 77 (ctest: skipped),
+The launcher must say which shard it retried. Then `egotwin serve --backend
+ray` on the same cluster takes an export job of the same logs, and its
+dataset must equal the single export too. Exits 77 (ctest: skipped),
 saying why, where that venv lacks ray or the package. Every wait is bounded.
 """
+import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import tempfile
 import time
+import urllib.request
 from pathlib import Path
 
 EXPORT_OPTIONS = ["--robot", "r1pro_tesollo", "--duration", "3", "--fps", "10", "--cameras", "ego,right_wrist"]
@@ -62,6 +67,57 @@ def kill_one_shard_mid_way(dataset: Path, deadline: float):
                 return shard, ppid
         time.sleep(0.05)
     return None
+
+
+def export_job_on_ray(exe: str, python: str, address: str, logs, tmp: Path, env) -> Path:
+    """The same export as a server job, the server's backend Ray; returns the job's dataset folder."""
+    state = tmp / "state"
+    log = open(tmp / "serve.log", "w+")
+    server = subprocess.Popen([exe, "serve", "--listen", "127.0.0.1:0", "--state-dir", str(state), "--data-root",
+                               str(logs[0].parent), "--backend", "ray", "--ray-address", address, "--ray-python",
+                               python, "--ray-shards", "2"], stdout=log, stderr=subprocess.STDOUT, env=env)
+    try:
+        url = None
+        for _ in range(300):
+            m = re.search(r"listening on (http://127\.0\.0\.1:\d+)", (tmp / "serve.log").read_text())
+            if m:
+                url = m.group(1)
+                break
+            time.sleep(0.05)
+        if not url:
+            raise RuntimeError("egotwin serve did not start: " + (tmp / "serve.log").read_text())
+        options = dict(zip(EXPORT_OPTIONS[::2], EXPORT_OPTIONS[1::2]))
+        body = {"kind": "export", "logs": [p.name for p in logs], "robot": options.pop("--robot"),
+                "options": {"duration": float(options["--duration"]), "fps": float(options["--fps"]),
+                            "cameras": options["--cameras"]}}
+        req = urllib.request.Request(url + "/v1/jobs", data=json.dumps(body).encode(), method="POST",
+                                     headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(req, timeout=30) as r:
+            job = json.loads(r.read())["id"]
+        deadline = time.monotonic() + TIMEOUT_S
+        view = {}
+        while time.monotonic() < deadline:
+            with urllib.request.urlopen(url + "/v1/jobs/" + job, timeout=30) as r:
+                view = json.loads(r.read())
+            if view.get("state") in ("done", "failed", "cancelled"):
+                break
+            time.sleep(0.2)
+        if view.get("state") != "done":
+            raise RuntimeError(f"the Ray export job ended {view.get('state')}: {view}")
+        return state / "jobs" / job / "out"
+    finally:
+        server.terminate()
+        server.wait(60)
+
+
+def compare(name: str, got: Path, single: Path, failures, besides=()) -> None:
+    """`besides`: files a job has of its own (its log.txt)."""
+    if [f for f in files_under(got) if f not in besides] != files_under(single):
+        failures.append(f"{name}: other files: {files_under(got)} against {files_under(single)}")
+        return
+    for f in files_under(single):
+        if (got / f).read_bytes() != (single / f).read_bytes():
+            failures.append(f"{name}: {f} differs from the single export's")
 
 
 def main() -> int:
@@ -119,6 +175,11 @@ def main() -> int:
                 output, _ = launcher.communicate()
                 print(f"FAIL: the launcher did not end within {TIMEOUT_S} s:\n{output[-4000:]}")
                 return 1
+            try:
+                served = export_job_on_ray(exe, python, address, logs, tmp, env)
+                served_error = None
+            except (RuntimeError, OSError) as e:
+                served, served_error = None, str(e)
         finally:
             subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env, timeout=120)
 
@@ -133,19 +194,19 @@ def main() -> int:
                 failures.append(f"the launcher did not say it retried shard {shard}")
         if launcher.returncode != 0:
             failures.append(f"the launcher exited with {launcher.returncode}")
-        elif files_under(dataset) != files_under(single):
-            failures.append(f"other files: {files_under(dataset)} against {files_under(single)}")
         else:
-            for f in files_under(single):
-                if (dataset / f).read_bytes() != (single / f).read_bytes():
-                    failures.append(f"{f} differs from the single export's")
+            compare("python -m egotwin.ray", dataset, single, failures)
+        if served_error:
+            failures.append(f"serve --backend ray: {served_error}")
+        else:
+            compare("serve --backend ray", served, single, failures, besides=("log.txt",))
         if Path(str(dataset) + ".shards").exists():
             failures.append("the shards were left after the merge")
         for f in failures:
             print("FAIL:", f)
         if not failures:
-            print(f"ok: 4 shards over Ray, one killed and retried, equal to the single export "
-                  f"({len(files_under(single))} files)")
+            print(f"ok: 4 shards over Ray, one killed and retried, and a server's export job on Ray (2 shards), "
+                  f"each equal to the single export ({len(files_under(single))} files)")
         return 1 if failures else 0
 
 

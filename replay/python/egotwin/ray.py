@@ -97,8 +97,13 @@ def export_shard(executable: Optional[str], cwd: str, manifest: str, index: int,
     return {"shard": index, "seconds": seconds, "episodes": marker["episodes"], "frames": marker["frames"]}
 
 
+def _largest_node(resource: str) -> float:
+    import ray
+    return max((n.get("Resources", {}).get(resource, 0.0) for n in ray.nodes() if n.get("Alive")), default=0.0)
+
+
 def run_export(manifest: str, out: str, options: Sequence[str], shards: Optional[int] = None,
-               address: Optional[str] = None, num_cpus_per_task: float = 2, num_gpus_per_task: float = 0,
+               address: Optional[str] = None, num_cpus_per_task: Optional[float] = None, num_gpus_per_task: float = 0,
                max_retries: int = 3, keep_shards: bool = False, executable: Optional[str] = None,
                log=print) -> Dict:
     """The launcher's work, for callers in Python; returns the merge's summary
@@ -115,6 +120,16 @@ def run_export(manifest: str, out: str, options: Sequence[str], shards: Optional
         ray.init(address=address, log_to_driver=False)
     elif not ray.is_initialized():
         ray.init(log_to_driver=False)
+    # A task no node can hold would wait for ever: refused here instead.
+    largest_cpus, largest_gpus = _largest_node("CPU"), _largest_node("GPU")
+    if num_cpus_per_task is None:
+        num_cpus_per_task = min(2.0, largest_cpus) or 1.0
+    if num_cpus_per_task > largest_cpus:
+        raise ValueError(f"--num-cpus-per-task {num_cpus_per_task:g}: no node of the cluster has that many CPUs "
+                         f"(the largest has {largest_cpus:g})")
+    if num_gpus_per_task > largest_gpus:
+        raise ValueError(f"--num-gpus-per-task {num_gpus_per_task:g}: no node of the cluster has that many GPUs "
+                         f"(the largest has {largest_gpus:g})")
     if shards is None:
         cpus = int(ray.cluster_resources().get("CPU", 1))
         shards = max(1, min(logs, cpus // max(1, int(num_cpus_per_task))))
@@ -184,7 +199,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                                "at most one per log)")
     ex.add_argument("--address", help="a Ray cluster to join (auto: the one this machine is part of); "
                                       "default: start Ray here")
-    ex.add_argument("--num-cpus-per-task", type=float, default=2, help="CPUs a shard takes (default 2)")
+    ex.add_argument("--num-cpus-per-task", type=float,
+                    help="CPUs a shard takes (default 2, or the largest node's CPUs where fewer)")
     ex.add_argument("--num-gpus-per-task", type=float, default=0,
                     help="GPUs a shard takes (default 0); it renders with EGL on the one Ray gives it")
     ex.add_argument("--max-retries", type=int, default=3, help="submissions again of a failed shard (default 3)")

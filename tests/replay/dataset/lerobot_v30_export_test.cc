@@ -5,6 +5,10 @@
 // unavailable.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -272,6 +276,18 @@ TEST(DatasetMerge, ShardsJoinToTheSingleExportsBytes) {
            test::shellQuote(out) + (shard.empty() ? "" : " --shard " + shard) + " 2>&1";
   };
   std::string out;
+  {
+    // A folder another export holds (its lock taken) is refused before anything in it is touched.
+    fs::create_directories(dir.path() / "held");
+    const int fd = ::open((dir.path() / "held/.egotwin-export.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+    std::ofstream(dir.path() / "held/x.part-1-1") << "a writer's temporary";
+    EXPECT_NE(test::run(exportCommand("held", "0/2"), out), 0);
+    EXPECT_NE(out.find("another egotwin export is writing"), std::string::npos) << out;
+    EXPECT_TRUE(fs::exists(dir.path() / "held/x.part-1-1")) << "the other writer's temporary was removed";
+    ::close(fd);
+  }
   ASSERT_EQ(test::run(exportCommand("whole", ""), out), 0) << out;
   const fs::path whole = dir.path() / "whole";
   const auto files = filesUnder(whole);

@@ -8,6 +8,7 @@ add_library(egotwin_retarget
   keypoint_angles.cc
   manus.cc
   one_euro.cc
+  operator_calibration.cc
   wrist_pose.cc
   xr_frames.cc
 )

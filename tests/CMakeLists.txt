@@ -62,6 +62,7 @@ add_executable(egotwin_tests
   replay/log/pose_csv_importer_test.cc
   replay/log/aria_mps_importer_test.cc
   replay/report/inspect_log_test.cc
+  replay/log/calibration_poses_test.cc
   replay/log/synthetic_operator_test.cc
   replay/server/server_test.cc
   replay/cli/outputs_unchanged_test.cc

@@ -172,6 +172,9 @@ void addLogOptions(CLI::App* cmd, LogArgs& a) {
       ->check(CLI::IsMember({"s", "ms", "us", "ticks"}));
   cmd->add_option("--trajectory", a.trajectory,
                   "aria-mps: the MPS closed_loop_trajectory.csv (default: ../slam/ or beside the hand tracking file)");
+  cmd->add_option("--calibration-overlay", a.calibration_overlay,
+                  "an operator calibration from `egotwin calibrate`: the glove values corrected by its bias")
+      ->check(CLI::ExistingFile);
 }
 
 using ReplayArgs = egotwin::replay::ReplayCommand;
@@ -206,6 +209,7 @@ struct SynthArgs {
   bool keypoints = false;
   std::string out;
   std::string shipped;  // a folder: write every shipped sample log into it
+  double bias_gain = 0, bias_offset_deg = 0;
 };
 
 int runSynth(const SynthArgs& a) {
@@ -225,6 +229,8 @@ int runSynth(const SynthArgs& a) {
   o.duration_s = a.duration;
   o.seed = a.seed;
   o.keypoints = a.keypoints;
+  o.bias_gain = a.bias_gain;
+  o.bias_offset_deg = a.bias_offset_deg;
   const rp::TeleopLog log = rp::synthesizeLog(o);
   rp::writeLog(log, a.out);
   std::cout << "wrote " << a.out << ": " << rp::toString(o.scenario) << ", " << log.glove[0].size()
@@ -343,6 +349,7 @@ struct Invocation {
   AllowedPairsArgs allowed;
   ImportArgs import;
   InspectLogArgs inspect_log;
+  egotwin::replay::CalibrateCommand calibrate;
   std::function<int()> command;
 };
 
@@ -488,6 +495,9 @@ void addExportCommand(CLI::App& app, Invocation& inv) {
   export_cmd->add_flag("--repair", export_args.replay.repair,
                        "each frame's hand targets repaired to the nearest pose within the limits with no pair overlapping "
                        "(docs/repair.md) before the twin follows them");
+  export_cmd->add_option("--calibration-overlay", export_args.replay.log.calibration_overlay,
+                         "an operator calibration from `egotwin calibrate`, applied to every log's glove values")
+      ->check(CLI::ExistingFile);
   addModelOptions(export_cmd, export_args.replay.robot);
   export_cmd->callback([&inv] { inv.command = [&inv] { return runExport(inv.export_args); }; });
 }
@@ -524,6 +534,12 @@ void addSynthCommand(CLI::App& app, Invocation& inv) {
   synth_cmd->add_option("--seed", synth.seed, "random seed")->capture_default_str();
   synth_cmd->add_flag("--keypoints", synth.keypoints, "also write 21 keypoints per hand");
   synth_cmd->add_option("--out", synth.out, "the log to write (.jsonl or .csv)");
+  synth_cmd->add_option("--bias-gain", synth.bias_gain,
+                        "an operator's glove bias: each value read with a gain in 1 +- this (drawn from the seed)")
+      ->check(CLI::Range(0.0, 0.5));
+  synth_cmd->add_option("--bias-offset-deg", synth.bias_offset_deg,
+                        "an operator's glove bias: each value read with an offset in +- this (deg, from the seed)")
+      ->check(CLI::Range(0.0, 30.0));
   synth_cmd->add_option("--shipped", synth.shipped, "write the sample logs shipped in assets/logs/ into this folder");
   synth_cmd->callback([&inv] { inv.command = [&inv] { return runSynth(inv.synth); }; });
 }
@@ -538,6 +554,28 @@ void addAllowedPairsCommand(CLI::App& app, Invocation& inv) {
   allowed_cmd->add_option("--out", allowed.out, "the allowed-pairs file to write (YAML)")->required();
   addModelOptions(allowed_cmd, allowed.robot);
   allowed_cmd->callback([&inv] { inv.command = [&inv] { return runAllowedPairs(inv.allowed); }; });
+}
+
+void addCalibrateCommand(CLI::App& app, Invocation& inv) {
+  egotwin::replay::CalibrateCommand& cal = inv.calibrate;
+  auto* cmd = app.add_subcommand(
+      "calibrate", "fit one operator's glove bias (a gain and an offset per value) from the calibration poses in a "
+                   "log, against their robot targets, and write it as an overlay for --calibration-overlay "
+                   "(docs/repair.md)");
+  addLogOptions(cmd, cal.log);
+  cmd->add_option("--robot", cal.robot.robot, "robot preset or config (default: the log's robot, else r1pro_tesollo)");
+  cmd->add_option("--mapping", cal.mapping, "hand map preset or file (default: the robot's)");
+  cmd->add_option("--pose", cal.poses,
+                  "a calibration pose's hold as NAME=T0:T1 (s), repeatable; NAME one of: open hand, fist, pinch thumb "
+                  "to index|middle|ring|little, spread fingers (default: the log's subtasks of those labels)");
+  cmd->add_option("--out", cal.out, "the overlay YAML to write")->required();
+  addModelOptions(cmd, cal.robot);
+  cmd->callback([&inv] {
+    inv.command = [&inv] {
+      egotwin::replay::runCalibrateCommand(inv.calibrate, cliHooks());
+      return 0;
+    };
+  });
 }
 
 void addImportCommand(CLI::App& app, Invocation& inv) {
@@ -576,6 +614,7 @@ int main(int argc, char** argv) {
   addAuditCommand(app, inv);
   addSynthCommand(app, inv);
   addAllowedPairsCommand(app, inv);
+  addCalibrateCommand(app, inv);
   addImportCommand(app, inv);
   addInspectLogCommand(app, inv);
   egotwin::cli::addServeCommand(app, inv.command);

@@ -9,6 +9,9 @@
 
 #include "replay/dataset/export_manifest.h"
 #include "replay/log/assets.h"
+#include "replay/log/calibration_poses.h"
+#include "retarget/operator_calibration.h"
+#include "twin/atomic_file.h"
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
 #include "replay/pipeline/replay_engine.h"
@@ -159,7 +162,68 @@ TeleopLog LogSource::open(LogReadReport* report) const {
   o.columns = columns;
   o.time_units = time_units;
   o.trajectory = trajectory;
-  return openLog(log, from, o, report);
+  TeleopLog opened = openLog(log, from, o, report);
+  if (!calibration_overlay.empty())
+    applyOperatorCalibration(opened, retarget::loadOperatorCalibration(calibration_overlay));
+  return opened;
+}
+
+nlohmann::json runCalibrateCommand(const CalibrateCommand& a, const CommandHooks& hooks) {
+  if (a.out.empty()) throw OptionError("out", "give the overlay file to write");
+  std::vector<PoseSegment> given;
+  for (const auto& text : a.poses) {
+    try {
+      given.push_back(parsePoseSegment(text));
+    } catch (const std::invalid_argument& e) {
+      throw OptionError("pose", e.what());
+    }
+  }
+  ReplayCommand r;
+  r.log = a.log;
+  r.robot = a.robot;
+  r.mapping = a.mapping;
+  const PreparedReplay p = prepareReplay(r, hooks);
+  const std::vector<PoseSegment> segments = calibrationSegments(p.log, given);
+  std::ostream& out = textOut(hooks);
+  retarget::OperatorCalibration cal;
+  cal.hand_map = p.mapping_name;
+  nlohmann::json summary = {{"hand_map", p.mapping_name}, {"segments", segments.size()}, {"out", a.out}};
+  for (HandSide side : {HandSide::kLeft, HandSide::kRight}) {
+    const int s = TeleopLog::index(side);
+    const char* name = side == HandSide::kLeft ? "left" : "right";
+    if (p.log.glove[s].empty()) continue;
+    const auto poses = calibrationPosesOf(p.log, side, segments);
+    if (poses.size() < 2)
+      throw std::runtime_error(a.log.log + ": " + std::to_string(poses.size()) + " calibration pose(s) held for the " +
+                               name + " hand; label the holds (" + calibrationPoseNames().front() + ", " +
+                               calibrationPoseNames()[1] + ", ...) or give them with --pose NAME=T0:T1");
+    const retarget::CalibrationFit fit = retarget::fitGloveBias(*p.maps[s], poses);
+    cal.hands[s] = fit.bias;
+    std::vector<std::string> used;
+    for (const auto& pose : poses) used.push_back(pose.name);
+    summary[name] = {{"poses", used},
+                     {"rms_target_deg_before", fit.rms_target_rad_before * 180 / M_PI},
+                     {"rms_target_deg_after", fit.rms_target_rad * 180 / M_PI},
+                     {"rms_reading_after", fit.rms_reading},
+                     {"gain", fit.bias.gain},
+                     {"offset", fit.bias.offset},
+                     {"gain_identified", fit.gain_identified}};
+    std::string alike;
+    for (int i = 0; i < 20; ++i)
+      if (!fit.gain_identified[i]) alike += (alike.empty() ? "" : ", ") + std::to_string(i);
+    out << "  " << name << " hand: " << poses.size() << " poses, robot targets off by "
+        << fit.rms_target_rad_before * 180 / M_PI << " deg rms before, " << fit.rms_target_rad * 180 / M_PI
+        << " deg after" << (alike.empty() ? "" : "; value(s) " + alike + " alike in every pose: offset only, gain 1")
+        << "\n";
+  }
+  if (!cal.hands[0] && !cal.hands[1]) throw std::runtime_error(a.log.log + ": no glove samples to calibrate from");
+  twin::writeFileAtomically(a.out, retarget::operatorCalibrationYaml(
+                                       cal, "egotwin calibrate: the glove bias of the operator of " +
+                                                fs::path(a.log.log).filename().string() +
+                                                " (reading = gain * true + offset, per value in enum slot order);\n"
+                                                "apply with --calibration-overlay (docs/repair.md)"));
+  out << "wrote " << a.out << "\n";
+  return summary;
 }
 
 nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hooks) {

@@ -53,6 +53,7 @@ struct LogSource {
   std::string columns;             // pose-csv: the column map
   std::string time_units = "s";    // pose-csv: s, ms, us or ticks
   std::string trajectory;          // aria-mps: the closed-loop trajectory CSV
+  std::string calibration_overlay;  // an operator calibration (egotwin calibrate) applied to the glove values
 
   TeleopLog open(LogReadReport* report) const;
 };
@@ -114,6 +115,16 @@ struct ExportCommand {
   std::string shard;     // "I/N": write shard I of N of the export (LeRobot v3.0), for `egotwin merge`
 };
 
+// `egotwin calibrate`: one operator's glove bias fitted from the log's
+// calibration poses (replay/log/calibration_poses.h), written as an overlay.
+struct CalibrateCommand {
+  LogSource log;
+  RobotRequest robot;
+  std::string mapping;             // empty: the robot's default
+  std::vector<std::string> poses;  // NAME=T0:T1; empty: the log's subtask labels
+  std::string out;                 // the overlay YAML
+};
+
 // The range checks of each command's numbers (options.h), the same for the
 // command line and the server's jobs; throw OptionError. Each run*Command
 // checks first.
@@ -126,6 +137,8 @@ void checkOptions(const ExportCommand& c);
 // (summary.json's or report.json's content). Render and export throw
 // std::runtime_error in a build without EGL.
 nlohmann::json runReplayCommand(const ReplayCommand& c, const CommandHooks& hooks = {});
+// Writes the overlay; returns per hand the poses used and the fit.
+nlohmann::json runCalibrateCommand(const CalibrateCommand& c, const CommandHooks& hooks = {});
 // The same, each frame also to on_frame as it is made (the Python
 // package); with c.out empty no files are written.
 nlohmann::json runReplayCommand(const ReplayCommand& c, const CommandHooks& hooks,

@@ -3,6 +3,7 @@
 add_library(egotwin_log
   aria_mps_importer.cc
   assets.cc
+  calibration_poses.cc
   csv_reader.cc
   egodex_importer.cc
   importer_common.cc

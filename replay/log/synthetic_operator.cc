@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "replay/log/assets.h"
@@ -112,6 +113,8 @@ void checkOptions(const SynthOptions& o) {
     bad("noise levels and jitter_s must be finite and non-negative");
   if (!(o.dropout_rate >= 0 && o.dropout_rate <= 0.5))
     bad("dropout_rate must lie in [0, 0.5], got " + std::to_string(o.dropout_rate));
+  if (!(o.bias_gain >= 0 && o.bias_gain <= 0.5) || !(o.bias_offset_deg >= 0 && o.bias_offset_deg <= 30))
+    bad("bias_gain must lie in [0, 0.5] and bias_offset_deg in [0, 30] deg");
 }
 
 }  // namespace
@@ -170,6 +173,12 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
   log.meta.extra["scenario"] = toString(o.scenario);
   log.meta.extra["seed"] = std::to_string(o.seed);
   log.subtasks = task.script.subtasks(duration);
+  if (o.bias_gain > 0 || o.bias_offset_deg > 0) {
+    // The truth a calibration is checked against: operatorBias() of these options.
+    std::ostringstream bias;
+    bias << "gain 1 +- " << o.bias_gain << ", offset +- " << o.bias_offset_deg << " deg, drawn from the seed";
+    log.meta.extra["operator_bias"] = bias.str();
+  }
 
   // The operator's hands, sway included, at time t: wrist poses in the head
   // frame and anatomical angles.
@@ -188,6 +197,7 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
     return retarget::controllerForWrist(calibration, side, layoutInHead() * isometry(h));
   };
 
+  const std::array<retarget::GloveBias, 2> bias = operatorBias(o);
   for (HandSide side : kSides) {
     const int s = TeleopLog::index(side);
     Random glove_rng(o.seed, o.scenario, kGloveStream + s);
@@ -196,7 +206,8 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
       GloveSample g;
       g.t = t;
       for (int i = 0; i < 20; ++i)
-        g.values[i] = quantize(deg[i] + o.glove_noise_deg * glove_rng.normal(), kGloveResolution);
+        g.values[i] = quantize(bias[s].gain[i] * deg[i] + bias[s].offset[i] + o.glove_noise_deg * glove_rng.normal(),
+                               kGloveResolution);
       log.glove[s].push_back(g);
     }
     Random pose_rng(o.seed, o.scenario, kControllerStream + s);
@@ -249,6 +260,18 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
     log.headset.push_back(p);
   }
   return log;
+}
+
+std::array<retarget::GloveBias, 2> operatorBias(const SynthOptions& o) {
+  std::array<retarget::GloveBias, 2> bias;
+  if (o.bias_gain == 0 && o.bias_offset_deg == 0) return bias;
+  synthetic::Random rng(o.seed, o.scenario, synthetic::kBiasStream);
+  for (auto& b : bias)
+    for (int i = 0; i < 20; ++i) {
+      b.gain[i] = 1.0 + rng.uniform(-o.bias_gain, o.bias_gain);
+      b.offset[i] = rng.uniform(-o.bias_offset_deg, o.bias_offset_deg);
+    }
+  return bias;
 }
 
 std::vector<std::pair<std::string, SynthOptions>> shippedSampleLogs() {

@@ -30,11 +30,13 @@
 // same log on any standard library.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "replay/log/teleop_log.h"
+#include "retarget/operator_calibration.h"
 
 namespace egotwin::replay {
 
@@ -58,6 +60,11 @@ struct SynthOptions {
   double dropout_rate = 0.005;           // fraction of samples dropped per stream, in bursts of 5-15
   double jitter_s = 0.001;               // s, timestamps move by up to this (capped at 0.45 / rate_hz)
   bool keypoints = false;                // also 21 keypoints per hand, in the headset frame
+  // The operator's glove bias: each value read as gain * true + offset,
+  // gain uniform in 1 +- bias_gain and offset in +- bias_offset_deg, drawn
+  // per hand and value from the seed (operatorBias below); 0, 0: none.
+  double bias_gain = 0;
+  double bias_offset_deg = 0;
   std::string calibration_path;          // "": assets/calibration/quest_r1pro.yaml
 };
 
@@ -74,6 +81,10 @@ double naturalDuration(SynthScenario scenario);
 // negative duration or noise, dropout_rate outside [0, 0.5]) and
 // twin::ModelError for a bad calibration file.
 TeleopLog synthesizeLog(const SynthOptions& options);
+
+// The glove bias synthesizeLog applies for these options, per hand (left,
+// right): the truth a calibration is checked against.
+std::array<retarget::GloveBias, 2> operatorBias(const SynthOptions& options);
 
 // The sample logs to ship in assets/logs/: file name -> options (each at
 // most 20 s at 100 Hz, no keypoints).

@@ -39,6 +39,7 @@ enum Stream : unsigned {
   kControllerStream = kGloveStream + 2,
   kHeadsetStream = kControllerStream + 2,
   kKeypointStream,  // + side index
+  kBiasStream = kKeypointStream + 2,
 };
 
 class Random {

@@ -149,7 +149,8 @@ def main() -> int:
         port = 20000 + os.getpid() % 20000
         address = f"127.0.0.1:{port}"
         ray_tmp = tmp / "ray"  # short: Ray's socket paths must fit in 107 bytes
-        env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", EGOTWIN_EXECUTABLE=exe)
+        # Hermetic: no token of an earlier Ray on this machine (~/.ray/auth_token) is asked for.
+        env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", RAY_AUTH_MODE="disabled", EGOTWIN_EXECUTABLE=exe)
         common = ["--node-ip-address=127.0.0.1", "--object-store-memory=100000000", "--disable-usage-stats"]
         started = []
         try:

@@ -70,12 +70,15 @@ def main():
         manifest["refused"].append({"file": name + ".parquet", "column": column, "word": word})
 
     small = table.select(["i64", "f32"])
-    refused("default", "i64", "SNAPPY", small)  # pyarrow's defaults: dictionary pages, snappy
-    refused("snappy", "i64", "SNAPPY", small, use_dictionary=False, compression="snappy")
-    refused("dictionary", "i64", "dictionary", small, use_dictionary=True, compression="none")
+    # Each file differs from `plain` in the one thing its refusal names: the
+    # page version is given where it is not that thing (pyarrow 27 writes v2
+    # pages by default).
+    refused("default", "i64", "SNAPPY", small, data_page_version="1.0")  # pyarrow's defaults: dictionary, snappy
+    refused("snappy", "i64", "SNAPPY", small, use_dictionary=False, compression="snappy", data_page_version="1.0")
+    refused("dictionary", "i64", "dictionary", small, use_dictionary=True, compression="none", data_page_version="1.0")
     refused("v2pages", "i64", "v2", small, use_dictionary=False, compression="none", data_page_version="2.0")
     refused("delta", "i64", "DELTA_BINARY_PACKED", small, use_dictionary=False, compression="none",
-            column_encoding={"i64": "DELTA_BINARY_PACKED", "f32": "PLAIN"})
+            data_page_version="1.0", column_encoding={"i64": "DELTA_BINARY_PACKED", "f32": "PLAIN"})
     refused("nulls", "f64", "null", pa.table({"f64": pa.array([1.0, None, 3.0])}), **plain)
     refused("int8", "small", "INT32 with a logical type", pa.table({"small": pa.array([1, 2], pa.int8())}), **plain)
     refused("struct", "pose", "not a LIST (a struct or map)", pa.table({"pose": pa.array([{"x": 1.0}])}), **plain)

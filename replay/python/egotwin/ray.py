@@ -192,7 +192,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         description="egotwin exports sharded over Ray: one task per shard, retried when it fails, then the merge. "
                     "Options not listed here go to every `egotwin export` (docs/scale-out.md).")
     sub = parser.add_subparsers(dest="command", required=True)
-    ex = sub.add_parser("export", help="export the manifest's logs into one LeRobot v3.0 dataset")
+    ex = sub.add_parser("export", help="export the manifest's logs into one LeRobot v3.0 dataset",
+                        description="Export the manifest's logs over Ray, one task per shard, then merge them into "
+                                    "one LeRobot v3.0 dataset, the bytes a single `egotwin export` writes.",
+                        epilog="Any other option (--robot, --fps, --cameras, --embodiment, --duration, ...) is "
+                               "passed to every `egotwin export` unchanged.")
     ex.add_argument("manifest", help="the logs, one per line (as `egotwin export --manifest` takes them)")
     ex.add_argument("--out", required=True, help="the dataset folder; shards go beside it, in <out>.shards")
     ex.add_argument("--shards", type=int, help="shards (default: the cluster's CPUs over --num-cpus-per-task, "

@@ -210,6 +210,7 @@ struct SynthArgs {
   std::string out;
   std::string shipped;  // a folder: write every shipped sample log into it
   double bias_gain = 0, bias_offset_deg = 0;
+  bool calibration_segment = false;
 };
 
 int runSynth(const SynthArgs& a) {
@@ -231,6 +232,7 @@ int runSynth(const SynthArgs& a) {
   o.keypoints = a.keypoints;
   o.bias_gain = a.bias_gain;
   o.bias_offset_deg = a.bias_offset_deg;
+  o.calibration_segment = a.calibration_segment;
   const rp::TeleopLog log = rp::synthesizeLog(o);
   rp::writeLog(log, a.out);
   std::cout << "wrote " << a.out << ": " << rp::toString(o.scenario) << ", " << log.glove[0].size()
@@ -540,6 +542,9 @@ void addSynthCommand(CLI::App& app, Invocation& inv) {
   synth_cmd->add_option("--bias-offset-deg", synth.bias_offset_deg,
                         "an operator's glove bias: each value read with an offset in +- this (deg, from the seed)")
       ->check(CLI::Range(0.0, 30.0));
+  synth_cmd->add_flag("--calibration-segment", synth.calibration_segment,
+                      "start with a calibration segment: each calibration pose twice, held 2.5 s, labelled "
+                      "'calibrate: <pose>' (for egotwin calibrate)");
   synth_cmd->add_option("--shipped", synth.shipped, "write the sample logs shipped in assets/logs/ into this folder");
   synth_cmd->callback([&inv] { inv.command = [&inv] { return runSynth(inv.synth); }; });
 }

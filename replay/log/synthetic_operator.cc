@@ -153,7 +153,8 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
   const retarget::WristCalibration calibration = retarget::loadWristCalibration(
       o.calibration_path.empty() ? findAssetsDir() + "/calibration/quest_r1pro.yaml" : o.calibration_path);
   const twin::HumanHandModel hand = twin::standardHumanHand();
-  const Task task = makeTask(o.scenario, o.seed, hand);
+  const Task task = o.calibration_segment ? withCalibrationSegment(makeTask(o.scenario, o.seed, hand), hand)
+                                          : makeTask(o.scenario, o.seed, hand);
   const double duration = o.duration_s > 0 ? o.duration_s : task.script.duration();
   const double jitter = std::min(o.jitter_s, 0.45 / o.rate_hz);
   const Eigen::Matrix3d R_RobotXr = retarget::robotFromOpenXr();

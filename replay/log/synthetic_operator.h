@@ -65,6 +65,10 @@ struct SynthOptions {
   // per hand and value from the seed (operatorBias below); 0, 0: none.
   double bias_gain = 0;
   double bias_offset_deg = 0;
+  // The log starts with a calibration segment (withCalibrationSegment in
+  // synthetic_script.h: each calibration pose twice, held 2.5 s, labelled
+  // "calibrate: <pose>"), the scenario after it.
+  bool calibration_segment = false;
   std::string calibration_path;          // "": assets/calibration/quest_r1pro.yaml
 };
 

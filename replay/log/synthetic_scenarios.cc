@@ -179,6 +179,27 @@ Task packaging(Random& rng) {
 
 }  // namespace
 
+Task withCalibrationSegment(const Task& task, const twin::HumanHandModel& hand) {
+  Script s({task.script.start(L), task.script.start(R)});
+  const HandAngles open = openHand(), fist = fistHand(), spread = spreadHand();
+  const HandAngles pinch[4] = {pinchHand(hand, 0), pinchHand(hand, 1), pinchHand(hand, 2), pinchHand(hand, 3)};
+  const char* finger_names[4] = {"index", "middle", "ring", "little"};
+  auto pose = [&](const std::string& name, const HandAngles& a) {
+    const std::string label = "calibrate: " + name;
+    s.step(label, 0.5, {moveHand(L, a), moveHand(R, a)});
+    s.step(label, 2.5);
+  };
+  for (int round = 0; round < 2; ++round) {
+    pose("open hand", open);
+    pose("fist", fist);
+    for (int f = 0; f < 4; ++f) pose(std::string("pinch thumb to ") + finger_names[f], pinch[f]);
+    pose("spread fingers", spread);
+  }
+  s.returnToStart("rest", 0.8);
+  s.append(task.script);
+  return {task.instruction, s};
+}
+
 Task makeTask(SynthScenario scenario, unsigned seed, const twin::HumanHandModel& hand) {
   Random layout_rng(seed, scenario, kLayoutStream);
   switch (scenario) {

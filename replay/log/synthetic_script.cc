@@ -87,6 +87,16 @@ void Script::returnToStart(const std::string& label, double duration) {
   push(label, duration);
 }
 
+void Script::append(const Script& next) {
+  const double offset = duration();
+  for (Step s : next.steps_) {
+    s.start += offset;
+    s.end += offset;
+    steps_.push_back(s);
+  }
+  now_ = next.now_;
+}
+
 std::array<HandTarget, 2> Script::at(double t) const {
   t = std::fmod(std::max(t, 0.0), duration());
   std::array<HandTarget, 2> from = start_;

@@ -163,6 +163,9 @@ class Script {
   void step(const std::string& label, double duration, std::initializer_list<Move> moves = {});
   // Back to where the script started (both hands).
   void returnToStart(const std::string& label, double duration);
+  // Then every step of `next`, which starts where this script is now (at
+  // its start, after returnToStart).
+  void append(const Script& next);
 
   double duration() const { return steps_.empty() ? 0 : steps_.back().end; }  // s
   // Where a hand started (its rest).
@@ -197,6 +200,12 @@ struct Task {
   std::string instruction;
   Script script;
 };
+
+// The calibration segment, then the task: with the wrists at the task's
+// rest, each calibration pose (calibration_poses.h) made twice, a 0.5 s move
+// and a 2.5 s hold, labelled "calibrate: <pose>"; then back to the rest
+// shapes and the task.
+Task withCalibrationSegment(const Task& task, const twin::HumanHandModel& hand);
 
 // The scenario's task, its layout varied by `seed`.
 Task makeTask(SynthScenario scenario, unsigned seed, const twin::HumanHandModel& hand);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -30,29 +31,32 @@ std::shared_ptr<retarget::HandMap> paperMap(twin::HandSide side) {
       retarget::loadHandMap(retarget::resolveHandMap("manus_dg5f_egopi", maps)), model, side);
 }
 
+// A task log that starts with the calibration segment.
 SynthOptions biasedOperator(unsigned seed) {
   SynthOptions o;
-  o.scenario = SynthScenario::kHandExercise;  // the calibration segment
+  o.scenario = SynthScenario::kTomatoSorting;
+  o.calibration_segment = true;
   o.seed = seed;
   o.bias_gain = 0.1;        // gains 0.9 to 1.1
   o.bias_offset_deg = 6.0;  // offsets -6 to 6 deg
   return o;
 }
 
-// The figure: offsets within 1 deg, gains within 2 %, both hands.
+// The figure: offsets within 1 deg, gains within 2 %, both hands;
+// over 30 operators (seeds), the worst of each recorded.
 TEST(OperatorCalibration, RecoversASyntheticOperatorsBias) {
-  for (unsigned seed : {1u, 7u}) {
+  double worst_offset = 0, worst_gain = 0;
+  for (unsigned seed = 1; seed <= 30; ++seed) {
     const SynthOptions o = biasedOperator(seed);
     const TeleopLog log = synthesizeLog(o);
     const auto truth = operatorBias(o);
     const auto segments = calibrationSegments(log, {});
-    ASSERT_GE(segments.size(), 7u) << "the exercise holds every calibration pose";
+    ASSERT_EQ(segments.size(), 14u) << "each calibration pose twice, the task's labels not taken";
     for (twin::HandSide side : {twin::HandSide::kLeft, twin::HandSide::kRight}) {
       const int s = TeleopLog::index(side);
       const auto poses = calibrationPosesOf(log, side, segments);
-      ASSERT_GE(poses.size(), 7u);
+      ASSERT_EQ(poses.size(), 14u);
       const retarget::CalibrationFit fit = retarget::fitGloveBias(*paperMap(side), poses);
-      double worst_offset = 0, worst_gain = 0;
       for (int i = 0; i < 20; ++i) {
         worst_offset = std::max(worst_offset, std::abs(fit.bias.offset[i] - truth[s].offset[i]));
         EXPECT_NEAR(fit.bias.offset[i], truth[s].offset[i], 1.0) << "seed " << seed << " side " << s << " value " << i;
@@ -63,11 +67,30 @@ TEST(OperatorCalibration, RecoversASyntheticOperatorsBias) {
       // The middle finger's spread is 0 in every pose (spread is measured from it): its gain is not told.
       for (int i = 0; i < 20; ++i) EXPECT_EQ(fit.gain_identified[i], i != 8) << i;
       EXPECT_LT(fit.rms_target_rad, 0.25 * fit.rms_target_rad_before) << "the fit moves the targets to the poses'";
-      RecordProperty("seed" + std::to_string(seed) + "_side" + std::to_string(s) + "_worst_offset_deg",
-                     std::to_string(worst_offset));
-      RecordProperty("seed" + std::to_string(seed) + "_side" + std::to_string(s) + "_worst_gain",
-                     std::to_string(worst_gain));
     }
+  }
+  RecordProperty("worst_offset_deg", std::to_string(worst_offset));
+  RecordProperty("worst_gain", std::to_string(worst_gain));
+  std::printf("30 operators, both hands: worst offset %.3f deg, worst identified gain %.2f %%\n", worst_offset,
+              100 * worst_gain);
+}
+
+// The hand exercise's single short holds calibrate too, less tightly: its
+// spread pose is held 0.7 s once, and a finger's spread gain rests on it.
+TEST(OperatorCalibration, TheHandExerciseCalibratesLessTightly) {
+  SynthOptions o;
+  o.scenario = SynthScenario::kHandExercise;
+  o.seed = 1;
+  o.bias_gain = 0.1;
+  o.bias_offset_deg = 6.0;
+  const TeleopLog log = synthesizeLog(o);
+  const auto truth = operatorBias(o);
+  const auto poses = calibrationPosesOf(log, twin::HandSide::kLeft, calibrationSegments(log, {}));
+  ASSERT_EQ(poses.size(), 9u) << "the open hand three times";
+  const retarget::CalibrationFit fit = retarget::fitGloveBias(*paperMap(twin::HandSide::kLeft), poses);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_NEAR(fit.bias.offset[i], truth[0].offset[i], 1.0) << i;
+    if (fit.gain_identified[i]) EXPECT_NEAR(fit.bias.gain[i] / truth[0].gain[i], 1.0, 0.05) << i;
   }
 }
 
@@ -141,20 +164,21 @@ TEST(OperatorCalibration, OverlayRoundTripsAndNamesBadFields) {
   EXPECT_NE(test::errorOf([&] { retarget::loadOperatorCalibration(path); }).find("positive gain"), std::string::npos);
 }
 
-// The command line: a biased operator's log, calibrated, then replayed
-// with the overlay: the corrected gloves are the unbiased operator's to
-// within the glove noise.
+// The command line: a biased operator's log, calibrated, then read with
+// the overlay: the corrected gloves are the unbiased operator's to within
+// the fit's error.
 TEST(OperatorCalibration, CalibrateWritesWhatTheOverlayOptionReads) {
   test::TempDir dir;
   const std::string biased = (dir.path() / "biased.jsonl").string(), cal = (dir.path() / "cal.yaml").string();
   std::string out;
-  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario hand-exercise --seed 5 "
-                          "--bias-gain 0.1 --bias-offset-deg 6 --out " + test::shellQuote(biased) + " 2>&1", out), 0)
+  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario tomato-sorting --seed 5 "
+                          "--calibration-segment --bias-gain 0.1 --bias-offset-deg 6 --out " +
+                          test::shellQuote(biased) + " 2>&1", out), 0)
       << out;
   ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " calibrate " + test::shellQuote(biased) +
                           " --out " + test::shellQuote(cal) + " 2>&1", out), 0)
       << out;
-  EXPECT_NE(out.find("right hand: 9 poses"), std::string::npos) << out;  // three holds of the open hand
+  EXPECT_NE(out.find("right hand: 14 poses"), std::string::npos) << out;
   EXPECT_NE(out.find("value(s) 8 alike in every pose"), std::string::npos) << out;
   const auto overlay = retarget::loadOperatorCalibration(cal);
   ASSERT_TRUE(overlay.hands[0] && overlay.hands[1]);

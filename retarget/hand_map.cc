@@ -76,6 +76,39 @@ std::vector<double> readSigns(const YamlField& f, size_t outputs) {
   return signs;
 }
 
+// The `repair:` block: lengths in mm as a person writes them, the rest as
+// PoseRepairOptions holds it; each checked as the solver will check it.
+twin::PoseRepairOptions readRepair(const YamlField& f) {
+  f.allowOnly({"margin_mm", "allowed_depth_mm", "tolerance_mm", "activation_mm", "smoothness", "max_iterations",
+               "step_rad", "max_sweeps"});
+  twin::PoseRepairOptions o;
+  auto length = [&](const char* key, double& into, bool positive) {
+    if (!f.has(key)) return;
+    const double mm = f[key].number();
+    if (positive ? !(mm > 0) : !(mm >= 0)) f[key].fail(positive ? "expected a positive length (mm)" : "expected a length >= 0 (mm)");
+    into = mm / 1000.0;
+  };
+  length("margin_mm", o.margin, false);
+  length("allowed_depth_mm", o.allowed_depth, false);
+  length("tolerance_mm", o.tolerance, true);
+  length("activation_mm", o.activation, false);
+  if (f.has("smoothness")) {
+    o.smoothness = f["smoothness"].number();
+    if (!(o.smoothness >= 0)) f["smoothness"].fail("expected a number >= 0");
+  }
+  if (f.has("step_rad")) {
+    o.step = f["step_rad"].number();
+    if (!(o.step > 0)) f["step_rad"].fail("expected a positive angle (rad)");
+  }
+  for (const char* key : {"max_iterations", "max_sweeps"}) {
+    if (!f.has(key)) continue;
+    const double v = f[key].number();
+    if (!(v >= 1) || v != std::floor(v) || v > 1e6) f[key].fail("expected a whole number from 1 to 1000000");
+    (key[4] == 'i' ? o.max_iterations : o.max_sweeps) = static_cast<int>(v);
+  }
+  return o;
+}
+
 }  // namespace
 
 std::string HandMapConfig::robotJoint(const std::string& joint, HandSide side) const {
@@ -88,7 +121,7 @@ HandMapConfig loadHandMap(const std::string& path) {
   const YAML::Node root = twin::loadYamlFile(path, "hand map");
   const YamlField top{root, "", path};
   top.allowOnly({"name", "description", "robot", "input", "units", "joints", "negate_inputs", "signs",
-                 "no_back_bending", "max_abs_input", "clamp", "outputs"});
+                 "no_back_bending", "max_abs_input", "clamp", "outputs", "repair"});
   HandMapConfig c;
   c.file = path;
   c.name = top["name"].text();
@@ -106,6 +139,7 @@ HandMapConfig loadHandMap(const std::string& path) {
   else top["units"].fail("unknown units '" + units + "' (valid: deg, rad)");
   c.max_abs_input = top["max_abs_input"].number(c.unit == AngleUnit::kDegree ? 180.0 : M_PI);
   c.clamp = top["clamp"].flag(true);
+  if (top.has("repair")) c.repair = readRepair(top["repair"]);
 
   const YamlField joints = top["joints"];
   joints.allowOnly({"left", "right"});

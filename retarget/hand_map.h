@@ -20,10 +20,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "twin/hand_side.h"
+#include "twin/pose_repair_options.h"
 #include "twin/robot_model.h"
 
 namespace egotwin::retarget {
@@ -74,6 +76,9 @@ struct HandMapConfig {
   double max_abs_input = 180;   // input units; beyond it a sample is a glitch
   bool clamp = true;            // clamp to the robot joint limits
   std::vector<HandMapOutput> outputs;
+  // The `repair:` block: how --repair repairs this map's poses
+  // (docs/hand-maps.md); unset where the file has none (the defaults then).
+  std::optional<twin::PoseRepairOptions> repair;
 
   std::string robotJoint(const std::string& joint, twin::HandSide side) const;
 };

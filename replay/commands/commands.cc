@@ -86,7 +86,7 @@ PreparedReplay prepareReplay(const ReplayCommand& a, const CommandHooks& hooks) 
   p.options.hand_self_contact = !a.no_self_contact;
   p.options.solver_iterations = a.solver_iterations;
   p.options.limit_rows = !a.no_limit_rows;
-  if (a.repair) p.options.repair = twin::PoseRepairOptions{};
+  if (a.repair) p.options.repair = config.repair.value_or(twin::PoseRepairOptions{});  // the map's repair: block
   return p;
 }
 

@@ -73,7 +73,11 @@ class MappingAudit {
       : c_(c), name_(name), maps_(std::move(maps)), data_(*c.model),
         depth_series_{name, chartColour(index), {}}, limit_series_{name, chartColour(index), {}},
         repaired_series_{name, chartColour(index), {}} {
-    if (c.options.repair) repair_ = std::make_unique<twin::PoseRepair>(c.audit, *c.options.repair);
+    // The map's own repair: block where it has one (both hands share the file).
+    if (c.options.repair) {
+      const auto& own = (maps_[0] ? maps_[0] : maps_[1])->config().repair;
+      repair_ = std::make_unique<twin::PoseRepair>(c.audit, own ? *own : *c.options.repair);
+    }
   }
 
   void frame(const ReplayFrame& f, std::string& csv) {

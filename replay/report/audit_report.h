@@ -31,7 +31,8 @@ struct AuditOptions {
   std::vector<twin::HandSide> sides = {twin::HandSide::kLeft, twin::HandSide::kRight};
   // After each audited frame of each mapping (progress, cancel: it may throw to stop the audit).
   std::function<void()> on_frame;
-  // Set: each frame's mapped pose is also repaired (twin/pose_repair.h), and
+  // Set: each frame's mapped pose is also repaired (twin/pose_repair.h), with
+  // these settings unless the mapping's file has a repair: block, and
   // each mapping's report gains a `repair` block (after repair: frames in
   // collision, failures, depths, joint change, validation) and audit.png a panel.
   std::optional<twin::PoseRepairOptions> repair;

@@ -88,7 +88,13 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
       }
       if (m.contains("repair")) {
         if (!m["repair"].is_boolean()) throw std::invalid_argument("repair: expected true or false");
-        if (m["repair"].get<bool>()) session->setRepair(twin::PoseRepairOptions{});
+        if (m["repair"].get<bool>()) {
+          // The map's own repair: block where it has one.
+          const retarget::HandMap* map = session->rig().teleop->map(twin::HandSide::kRight);
+          if (!map) map = session->rig().teleop->map(twin::HandSide::kLeft);
+          const auto& own = map ? map->config().repair : std::optional<twin::PoseRepairOptions>{};
+          session->setRepair(own.value_or(twin::PoseRepairOptions{}));
+        }
       }
       double watchdog = options.watchdog_s;
       if (m.contains("watchdog_ms")) {

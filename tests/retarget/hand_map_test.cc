@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "retarget/manus.h"
 #include "tests/support/temp_dir.h"
@@ -348,6 +351,9 @@ TEST(HandMap, BadFilesNameFileLineAndField) {
       {"name: t\ninput: manus\nunits: grad\njoints: {left: 'a{}', right: 'b{}'}\noutputs: []\n", "unknown units 'grad'"},
       {"name: t\ninput: manus\nunits: deg\njoints: {left: 'a', right: 'b{}'}\noutputs: []\n", "joints.left"},
       {head + "outputs:\n  - {joint: 1_1, terms: [{input: 2}], scale: .nan}\n", "expected a finite number"},
+      {head + "repair: {margin_mm: -1}\noutputs: []\n", "field 'repair.margin_mm'"},
+      {head + "repair: {max_iterations: 2.5}\noutputs: []\n", "field 'repair.max_iterations'"},
+      {head + "repair: {margin: 0.2}\noutputs: []\n", "unknown key"},
   };
   for (const auto& c : cases) {
     const std::string path = dir.write("map.yaml", c.body);
@@ -366,6 +372,54 @@ TEST(HandMap, BadFilesNameFileLineAndField) {
   } catch (const twin::ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("manus_dg5f_egopi"), std::string::npos) << e.what();
   }
+}
+
+// A map's repair: block: lengths in mm, the rest as the solver takes them;
+// absent, the defaults (PoseRepairOptions{}) are the replay's.
+TEST(HandMap, RepairBlockReadsInMillimetres) {
+  test::TempDir dir;
+  const std::string head = "name: t\ninput: manus\nunits: deg\njoints: {left: 'lj_dg_{}', right: 'rj_dg_{}'}\n";
+  const HandMapConfig plain = loadHandMap(dir.write("a.yaml", head + "outputs: [{joint: 1_1, terms: [{input: 2}]}]\n"));
+  EXPECT_FALSE(plain.repair);
+  const HandMapConfig c = loadHandMap(dir.write(
+      "b.yaml", head + "repair: {margin_mm: 0.5, allowed_depth_mm: 2, tolerance_mm: 0.05, activation_mm: 4,\n"
+                       "         smoothness: 0.3, max_iterations: 7, step_rad: 0.1, max_sweeps: 50}\noutputs: [{joint: 1_1, terms: [{input: 2}]}]\n"));
+  ASSERT_TRUE(c.repair);
+  EXPECT_DOUBLE_EQ(c.repair->margin, 0.0005);
+  EXPECT_DOUBLE_EQ(c.repair->allowed_depth, 0.002);
+  EXPECT_DOUBLE_EQ(c.repair->tolerance, 0.00005);
+  EXPECT_DOUBLE_EQ(c.repair->activation, 0.004);
+  EXPECT_DOUBLE_EQ(c.repair->smoothness, 0.3);
+  EXPECT_EQ(c.repair->max_iterations, 7);
+  EXPECT_DOUBLE_EQ(c.repair->step, 0.1);
+  EXPECT_EQ(c.repair->max_sweeps, 50);
+  const HandMapConfig some = loadHandMap(dir.write("c.yaml", head + "repair: {max_iterations: 3}\noutputs: [{joint: 1_1, terms: [{input: 2}]}]\n"));
+  ASSERT_TRUE(some.repair);
+  EXPECT_EQ(some.repair->max_iterations, 3);
+  EXPECT_DOUBLE_EQ(some.repair->margin, twin::PoseRepairOptions{}.margin) << "the rest keep their defaults";
+}
+
+// `egotwin audit --repair` repairs with the map's block: its report names the settings it used.
+TEST(HandMap, TheAuditRepairsWithTheMapsBlock) {
+  test::TempDir dir;
+  std::ifstream in(mapsDir() + "/manus_dg5f_egopi.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text += "repair: {max_iterations: 3, allowed_depth_mm: 1.5}\n";
+  const std::string map = dir.write("map.yaml", text), log = (dir.path() / "log.jsonl").string();
+  std::string out;
+  const std::string egotwin = test::shellQuote(test::egotwinBinary());
+  ASSERT_EQ(test::run(egotwin + " synth-log --duration 1 --out " + test::shellQuote(log) + " 2>&1", out), 0) << out;
+  ASSERT_EQ(test::run(egotwin + " audit " + test::shellQuote(log) + " --mapping " + test::shellQuote(map) +
+                          " --repair --out " + test::shellQuote((dir.path() / "audit").string()) + " 2>&1",
+                      out),
+            0)
+      << out;
+  const auto report = nlohmann::json::parse(std::ifstream(dir.path() / "audit/report.json"));
+  ASSERT_EQ(report["mappings"].size(), 1u);
+  const auto& settings = report["mappings"].begin().value()["repair"]["settings"];
+  EXPECT_EQ(settings["max_iterations"], 3) << settings;
+  EXPECT_DOUBLE_EQ(settings["allowed_depth_m"].get<double>(), 0.0015) << settings;
+  EXPECT_DOUBLE_EQ(settings["margin_m"].get<double>(), twin::PoseRepairOptions{}.margin) << settings;
 }
 
 TEST(HandMap, PresetsAreListed) {

@@ -199,6 +199,7 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
   };
 
   const std::array<retarget::GloveBias, 2> bias = operatorBias(o);
+  const bool biased = o.bias_gain > 0 || o.bias_offset_deg > 0;  // else the readings stay bit for bit
   for (HandSide side : kSides) {
     const int s = TeleopLog::index(side);
     Random glove_rng(o.seed, o.scenario, kGloveStream + s);
@@ -206,9 +207,10 @@ TeleopLog synthesizeLog(const SynthOptions& o) {
       const std::array<double, 20> deg = twin::anatomicalToManus(handsAt(t)[s].shape, side);
       GloveSample g;
       g.t = t;
-      for (int i = 0; i < 20; ++i)
-        g.values[i] = quantize(bias[s].gain[i] * deg[i] + bias[s].offset[i] + o.glove_noise_deg * glove_rng.normal(),
-                               kGloveResolution);
+      for (int i = 0; i < 20; ++i) {
+        const double read = biased ? bias[s].gain[i] * deg[i] + bias[s].offset[i] : deg[i];
+        g.values[i] = quantize(read + o.glove_noise_deg * glove_rng.normal(), kGloveResolution);
+      }
       log.glove[s].push_back(g);
     }
     Random pose_rng(o.seed, o.scenario, kControllerStream + s);

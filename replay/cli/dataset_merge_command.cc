@@ -1,5 +1,8 @@
 #include "replay/cli/dataset_merge_command.h"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -25,7 +28,15 @@ void addMergeCommand(CLI::App& app, std::function<int()>& command) {
   cmd->add_option("--out", args->out, "the merged dataset folder (new or empty)")->required();
   cmd->callback([args, &command] {
     command = [args] {
-      const auto summary = replay::mergeDatasets(args->datasets, args->out);
+      // A progress line on a terminal: a merge of many shards takes a while.
+      const bool tty = ::isatty(2) != 0;
+      int last = -1;
+      const auto summary = replay::mergeDatasets(args->datasets, args->out, [&](std::size_t done, std::size_t total) {
+        const int pct = total ? static_cast<int>(100 * done / total) : 100;
+        if (!tty || pct == last) return;
+        last = pct;
+        std::fprintf(stderr, "\rmerge %3d%% (%zu/%zu)%s", pct, done, total, done == total ? "\n" : "");
+      });
       if (summary.contains("shards"))
         std::cout << "merged " << summary["shards"] << " shards: " << summary["episodes"] << " episodes, "
                   << summary["frames"] << " frames, " << summary["tasks"] << " tasks into " << args->out << "\n";

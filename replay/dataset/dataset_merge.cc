@@ -228,7 +228,8 @@ StagedEpisode restage(const Shard& shard, std::size_t local, std::size_t episode
   return s;
 }
 
-json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_root, const fs::path& root) {
+json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_root, const fs::path& root,
+                 const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<Shard> loaded;
   for (const auto& dir : inputs) loaded.push_back(loadShard(dir));
   const std::vector<Shard> shards = orderedShards(std::move(loaded));
@@ -238,7 +239,8 @@ json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_r
 
   // Episodes in global order; tasks in order of first use, as one export numbers them.
   std::vector<std::string> tasks;
-  std::size_t episode = 0, frames = 0;
+  std::size_t episode = 0, frames = 0, total = 0;
+  for (const Shard& shard : shards) total += shard.episodes.size();
   ParquetSchema schema;
   for (const Shard& shard : shards)
     for (std::size_t e = 0; e < shard.episodes.size(); ++e, ++episode) {
@@ -256,6 +258,7 @@ json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_r
           restage(shard, e, episode, frames, std::size_t(pos - tasks.begin()), cameras, root);
       if (episode == 0) schema = readParquet((leRobotV30StagingDir(root, 0) / "data.parquet").string()).schema;
       frames += s.length;
+      if (progress) progress(episode + 1, total);
     }
   if (episode == 0) throw std::runtime_error("merge: the shards hold no episode");
 
@@ -273,7 +276,8 @@ json mergeShards(const std::vector<std::string>& inputs, const fs::path& final_r
 
 }  // namespace
 
-json mergeDatasets(const std::vector<std::string>& inputs, const std::string& out) {
+json mergeDatasets(const std::vector<std::string>& inputs, const std::string& out,
+                   const std::function<void(std::size_t, std::size_t)>& progress) {
   if (inputs.empty()) throw std::invalid_argument("merge: no datasets given");
   std::error_code ec;
   if (fs::exists(out) && !fs::is_empty(out))
@@ -290,7 +294,7 @@ json mergeDatasets(const std::vector<std::string>& inputs, const std::string& ou
                                std::to_string(shards) + " of the " + std::to_string(inputs.size()) +
                                " folders are shards)");
     try {
-      return mergeShards(inputs, final_root, root);
+      return mergeShards(inputs, final_root, root, progress);
     } catch (...) {
       fs::remove_all(root, ec);
       throw;
@@ -371,6 +375,7 @@ json mergeDatasets(const std::vector<std::string>& inputs, const std::string& ou
         merged.episodes.push_back(std::move(ep));
       }
       stats.push_back(s.stats);
+      if (progress) progress(stats.size(), sources.size());
       episode_offset += s.episodes.size();
       for (const auto& ep : s.episodes) frame_offset += ep.to_index - ep.from_index;
     }

@@ -22,6 +22,8 @@
 // Called by `egotwin merge`.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,9 @@ namespace egotwin::replay {
 // export, where a shard is missing, given twice or of another export, or
 // when `out` exists and is not empty; nothing is left at `out` then.
 // Returns the merged dataset's totals.
-nlohmann::json mergeDatasets(const std::vector<std::string>& inputs, const std::string& out);
+// `progress(done, total)` after each episode staged again (shards) or each
+// input copied (independent exports).
+nlohmann::json mergeDatasets(const std::vector<std::string>& inputs, const std::string& out,
+                             const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 
 }  // namespace egotwin::replay

@@ -62,6 +62,7 @@ add_executable(egotwin_tests
   replay/log/pose_csv_importer_test.cc
   replay/log/aria_mps_importer_test.cc
   replay/report/inspect_log_test.cc
+  replay/report/mcap_writer_test.cc
   replay/log/calibration_poses_test.cc
   replay/log/synthetic_operator_test.cc
   replay/server/server_test.cc
@@ -153,6 +154,15 @@ add_test(NAME ServerApiFuzzedFromOpenApi COMMAND ${Python3_EXECUTABLE}
   ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/schemathesis_check.py ${EGOTWIN_SCHEMATHESIS} $<TARGET_FILE:egotwin>
   ${PROJECT_SOURCE_DIR}/replay/server/openapi.json --log ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
 set_tests_properties(ServerApiFuzzedFromOpenApi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+
+# `egotwin replay --mcap` read back by the mcap package (in the venv
+# scripts/python-envs.sh makes; skips, saying why, without it).
+set(EGOTWIN_MCAP_PYTHON "${PROJECT_BINARY_DIR}/venvs/mcap-tests/bin/python" CACHE FILEPATH
+  "Python of a venv with the mcap package, for the MCAP read-back test")
+add_test(NAME McapReadByTheMcapPackage COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/replay/report/mcap_check.py ${EGOTWIN_MCAP_PYTHON} $<TARGET_FILE:egotwin>
+  ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
+set_tests_properties(McapReadByTheMcapPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The real LeRobot reads our exports (tests/python/, docs/datasets.md): the
 # first 2 s of every bundled log exported once (the fixture), then read by

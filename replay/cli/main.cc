@@ -408,6 +408,9 @@ void addReplayCommand(CLI::App& app, Invocation& inv) {
   replay_cmd->add_flag("--no-self-contact", replay.no_self_contact,
                        "the hands' links pass through each other in the Bullet world");
   replay_cmd->add_option("--out", replay.out, "output folder")->required();
+  replay_cmd->add_option("--mcap", replay.mcap,
+                         "also write the run as an MCAP file Foxglove opens: the URDF, every link's transform and the "
+                         "joint states per frame (docs/foxglove.md)");
   addModelOptions(replay_cmd, replay.robot);
   replay_cmd->callback([&inv] { inv.command = [&inv] { return runReplay(inv.replay); }; });
 }

@@ -15,6 +15,7 @@
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
 #include "replay/pipeline/replay_engine.h"
+#include "replay/report/replay_mcap.h"
 #include "replay/report/replay_report.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
@@ -238,12 +239,16 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
   Replay replay(p.model, p.maps, p.calibration, p.options);
   const Timeline timeline(p.log, a.rate);
   ReplayReport report(replay, timeline, fs::path(a.log.log).filename().string());
+  std::optional<ReplayMcap> mcap;
+  if (!a.mcap.empty()) mcap.emplace(a.mcap, model);
   replay.run(timeline, [&](const ReplayFrame& f) {
     report.add(f);
+    if (mcap) mcap->add(f);
     if (on_frame) on_frame(f);
     step(hooks, "replay", f.index + 1, timeline.frameCount());
   });
   if (!a.out.empty()) report.write(a.out);
+  if (mcap) mcap->close();
   const auto summary = report.summary();
   std::ostream& out = textOut(hooks);
   out << "replayed " << summary["frames"] << " frames (" << summary["duration_s"].get<double>() << " s) of "
@@ -255,6 +260,7 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
         << "\n";
   }
   if (!a.out.empty()) out << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
+  if (mcap) out << "  wrote " << a.mcap << " (docs/foxglove.md)\n";
   return summary;
 }
 

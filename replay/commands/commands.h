@@ -71,6 +71,7 @@ struct ReplayCommand {
   int solver_iterations = 100;
   bool no_limit_rows = false;
   bool repair = false;  // each frame's hand targets repaired (twin/pose_repair.h) before the twin follows them
+  std::string mcap;     // also an MCAP file of the run (replay/report/replay_mcap.h); replay only
 };
 
 struct AuditCommand {

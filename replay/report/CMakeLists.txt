@@ -4,6 +4,8 @@ add_library(egotwin_report
   chart.cc
   inspect.cc
   inspect_log.cc
+  mcap_writer.cc
+  replay_mcap.cc
   replay_report.cc
 )
 target_link_libraries(egotwin_report PUBLIC egotwin_pipeline)

@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+
+#include <unistd.h>
 
 #include "replay/log/log_io.h"
 #include "replay/pipeline/replay_engine.h"
+#include "replay/report/replay_mcap.h"
 #include "retarget/hand_map.h"
 #include "tests/bench/bench_support.h"
 #include "tests/support/test_support.h"
@@ -96,6 +100,38 @@ nlohmann::json benchReplay() {
       slowest = std::min(slowest, figures["default"]["realtime_factor"].get<double>());
   out["slowest_log_realtime_factor"] = slowest;
   out["physics_hz"] = 1000;
+
+  // Writing MCAP (replay/report/replay_mcap.h) beside the default replay
+  // with physics: the tomato log's first 4 s, best of 3 each, alternating.
+  {
+    replay::TeleopLog log = replay::readLog(assets + "/logs/synthetic_tomato_sorting.jsonl");
+    replay::keepFirstSeconds(log, 4.0);
+    const replay::Timeline timeline(log, replay::TimelineOptions{});
+    const auto dir = std::filesystem::temp_directory_path() / ("egotwin-bench-mcap-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    double without = INFINITY, with = INFINITY;
+    std::uintmax_t bytes = 0;
+    for (int run = 0; run < 3; ++run)
+      for (bool mcap : {false, true}) {
+        replay::Replay r(model, maps, calibration, replay::ReplayOptions{});
+        std::optional<replay::ReplayMcap> file;
+        const auto start = Clock::now();
+        if (mcap) file.emplace((dir / "run.mcap").string(), model);
+        r.run(timeline, [&](const replay::ReplayFrame& f) {
+          if (file) file->add(f);
+        });
+        if (file) file->close();
+        const double wall = elapsedUs(start) * 1e-6;
+        (mcap ? with : without) = std::min(mcap ? with : without, wall);
+        if (mcap) bytes = std::filesystem::file_size(dir / "run.mcap");
+      }
+    std::filesystem::remove_all(dir);
+    out["mcap"] = {{"log", "synthetic_tomato_sorting (first 4 s)"},
+                   {"wall_s_without", without},
+                   {"wall_s_with", with},
+                   {"share_of_replay", (with - without) / without},
+                   {"bytes", bytes}};
+  }
   return out;
 }
 

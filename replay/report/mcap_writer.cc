@@ -102,13 +102,18 @@ std::uint16_t McapWriter::addChannel(const std::string& topic, std::uint16_t sch
 
 void McapWriter::write(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& data) {
   Channel& c = channels_.at(channel);
-  std::string b;
-  u16(b, channel);
-  u32(b, c.sequence++);
-  u64(b, log_time_ns);
-  u64(b, log_time_ns);  // publish time: the same clock
-  b += data;
-  record(kMessage, b);
+  // The record's head and the message's fields, then the data as it is (no copy).
+  std::string head;
+  u8(head, kMessage);
+  u64(head, 2 + 4 + 8 + 8 + data.size());
+  u16(head, channel);
+  u32(head, c.sequence++);
+  u64(head, log_time_ns);
+  u64(head, log_time_ns);  // publish time: the same clock
+  if (std::fwrite(head.data(), 1, head.size(), out_) != head.size() ||
+      std::fwrite(data.data(), 1, data.size(), out_) != data.size())
+    throw std::runtime_error(file_->path() + ": cannot write: " + std::strerror(errno));
+  offset_ += head.size() + data.size();
   ++c.messages;
   if (messages_ == 0 || log_time_ns < first_ns_) first_ns_ = log_time_ns;
   if (messages_ == 0 || log_time_ns > last_ns_) last_ns_ = log_time_ns;

@@ -1,5 +1,6 @@
 #include "replay/report/replay_mcap.h"
 
+#include <charconv>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -50,18 +51,57 @@ json jointStateSchema() {
             {"effort", numbers}}}};
 }
 
-json stamp(std::uint64_t ns) { return {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}; }
-
 std::uint64_t nanoseconds(double t) { return t > 0 ? static_cast<std::uint64_t>(std::llround(t * 1e9)) : 0; }
 
-json transformJson(std::uint64_t ns, const std::string& parent, const std::string& child, const Eigen::Isometry3d& X) {
+// The per-frame messages are written by hand, not through a JSON tree:
+// they are most of the file and of its cost. Numbers in their shortest
+// round-trip form (std::to_chars), as nlohmann::json prints them.
+void number(std::string& s, double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  s.append(b, r.ptr);
+}
+void integer(std::string& s, std::uint64_t v) {
+  char b[24];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  s.append(b, r.ptr);
+}
+void stamp(std::string& s, std::uint64_t ns) {
+  s += "{\"sec\":";
+  integer(s, ns / 1000000000ull);
+  s += ",\"nsec\":";
+  integer(s, ns % 1000000000ull);
+  s += '}';
+}
+// Frame and joint names are the model's (letters, digits, _ - .), escaped
+// all the same.
+void quoted(std::string& s, const std::string& text) { s += json(text).dump(); }
+
+void transform(std::string& s, std::uint64_t ns, const std::string& parent, const std::string& child,
+               const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
   const Eigen::Vector3d p = X.translation();
-  return {{"timestamp", stamp(ns)},
-          {"parent_frame_id", parent},
-          {"child_frame_id", child},
-          {"translation", {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}},
-          {"rotation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
+  s += "{\"timestamp\":";
+  stamp(s, ns);
+  s += ",\"parent_frame_id\":";
+  quoted(s, parent);
+  s += ",\"child_frame_id\":";
+  quoted(s, child);
+  s += ",\"translation\":{\"x\":";
+  number(s, p.x());
+  s += ",\"y\":";
+  number(s, p.y());
+  s += ",\"z\":";
+  number(s, p.z());
+  s += "},\"rotation\":{\"x\":";
+  number(s, q.x());
+  s += ",\"y\":";
+  number(s, q.y());
+  s += ",\"z\":";
+  number(s, q.z());
+  s += ",\"w\":";
+  number(s, q.w());
+  s += "}}";
 }
 
 }  // namespace
@@ -86,27 +126,40 @@ void ReplayMcap::add(const ReplayFrame& f) {
   if (!described_) {
     mcap_.write(description_, ns, json({{"data", twin::writeUrdf(m)}}).dump());
     described_ = true;
+    names_ = "[";
+    for (int c = 0; c < m.nq; ++c) {
+      if (c) names_ += ',';
+      quoted(names_, m.joint_name[m.q_joint[c]]);
+    }
+    names_ += ']';
   }
   twin::forwardKinematics(m, f.q_achieved, data_);
-  json transforms = json::array();
-  transforms.push_back(transformJson(ns, "world", m.link_name[0], data_.X_WL[0]));
+  buffer_.clear();
+  buffer_ += "{\"transforms\":[";
+  transform(buffer_, ns, "world", m.link_name[0], data_.X_WL[0]);
   for (std::size_t l = 1; l < m.link_name.size(); ++l) {
     const int p = m.link_parent[l];
-    transforms.push_back(transformJson(ns, m.link_name[p], m.link_name[l], data_.X_WL[p].inverse() * data_.X_WL[l]));
+    buffer_ += ',';
+    transform(buffer_, ns, m.link_name[p], m.link_name[l], data_.X_WL[p].inverse() * data_.X_WL[l]);
   }
-  mcap_.write(tf_, ns, json({{"transforms", transforms}}).dump());
-  std::vector<std::string> names(m.nq);
-  for (int c = 0; c < m.nq; ++c) names[c] = m.joint_name[m.q_joint[c]];
-  auto joints = [&](const Eigen::VectorXd& q) {
-    return json({{"header", {{"stamp", stamp(ns)}, {"frame_id", ""}}},
-                 {"name", names},
-                 {"position", std::vector<double>(q.data(), q.data() + q.size())},
-                 {"velocity", json::array()},
-                 {"effort", json::array()}})
-        .dump();
+  buffer_ += "]}";
+  mcap_.write(tf_, ns, buffer_);
+  auto joints = [&](std::uint16_t channel, const Eigen::VectorXd& q) {
+    buffer_.clear();
+    buffer_ += "{\"header\":{\"stamp\":";
+    stamp(buffer_, ns);
+    buffer_ += ",\"frame_id\":\"\"},\"name\":";
+    buffer_ += names_;
+    buffer_ += ",\"position\":[";
+    for (int c = 0; c < q.size(); ++c) {
+      if (c) buffer_ += ',';
+      number(buffer_, q[c]);
+    }
+    buffer_ += "],\"velocity\":[],\"effort\":[]}";
+    mcap_.write(channel, ns, buffer_);
   };
-  mcap_.write(states_, ns, joints(f.q_achieved));
-  mcap_.write(targets_, ns, joints(f.q_target));
+  joints(states_, f.q_achieved);
+  joints(targets_, f.q_target);
 }
 
 void ReplayMcap::close() { mcap_.close(); }

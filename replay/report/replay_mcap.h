@@ -34,6 +34,8 @@ class ReplayMcap {
   twin::KinematicsData data_;
   std::uint16_t description_ = 0, tf_ = 0, states_ = 0, targets_ = 0;
   bool described_ = false;
+  std::string names_;   // the joint names as a JSON array, once
+  std::string buffer_;  // one message, reused
 };
 
 }  // namespace egotwin::replay

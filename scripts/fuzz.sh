@@ -5,11 +5,14 @@
 # --runs inputs or --seconds have passed, whichever comes first.
 #
 # Usage: scripts/fuzz.sh [--build-dir build-fuzz] [--seconds 60] [--runs 1000000]
-#                        [--keep-corpus] [TARGET...]
+#                        [--timeout 10] [--keep-corpus] [TARGET...]
+#   --timeout      seconds one input may take before it counts as a hang (raise it
+#                  when the machine is busy with other work, or slow inputs on a
+#                  loaded machine read as hangs).
 #   --keep-corpus  afterwards, merge each grown corpus into tests/fuzz/corpus/TARGET
 #                  (minimised by libFuzzer's -merge=1), so the next run starts there.
 #
-# Findings (crashes, leaks, sanitizer reports, timeouts over 10 s, inputs over
+# Findings (crashes, leaks, sanitizer reports, inputs over --timeout s, inputs over
 # 2 GB of memory) are written to BUILD_DIR/findings/TARGET-*; the script exits
 # 1 if there are any. One line per target: executions, seconds, corpus size,
 # findings; the same as TSV in BUILD_DIR/fuzz-report.tsv.
@@ -18,6 +21,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build_dir="$root/build-fuzz"
 seconds=60
 runs=1000000
+timeout=10
 keep=0
 targets=()
 while [[ $# -gt 0 ]]; do
@@ -25,8 +29,9 @@ while [[ $# -gt 0 ]]; do
     --build-dir) build_dir="$(mkdir -p "$2" && cd "$2" && pwd)"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
+    --timeout) timeout="$2"; shift 2 ;;
     --keep-corpus) keep=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -60,7 +65,7 @@ for t in "${targets[@]}"; do
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
-    "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout=10 \
+    "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout="$timeout" \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build_dir/findings/$t-" "$grown" "$seeds" > "$log" 2>&1
   rc=$?
   set -e

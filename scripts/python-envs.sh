@@ -19,6 +19,11 @@
 #
 #   BUILD_DIR/venvs/mcap-tests   python3, mcap
 #
+# and the writer of the ROS 2 bags the importer's test reads
+# (tests/replay/log/rosbag_check.py):
+#
+#   BUILD_DIR/venvs/rosbag-tests python3, rosbags, mcap (its lz4-chunked files)
+#
 # Usage: scripts/python-envs.sh BUILD_DIR
 # Idempotent: each venv holds a marker with the list it was built from and is
 # left alone while that list is unchanged. A Python version that is missing is
@@ -169,6 +174,7 @@ start=$SECONDS
 status=0
 tool_env api-tests "schemathesis==4.32.5" || status=1
 tool_env mcap-tests "mcap==1.6.0" || status=1
+tool_env rosbag-tests "rosbags==0.11.9" "mcap==1.6.0" || status=1
 package_env || { echo "python-envs: installing the egotwin package failed" >&2; status=1; }
 make_env lerobot 3.12 install_over_torch 0.6.1 "${lerobot_v30[@]}" || status=1
 make_env lerobot-v21 3.11 install_pinned "${lerobot_v21[@]}" || status=1

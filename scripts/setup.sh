@@ -15,6 +15,8 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev libtinyxml-dev libfcl-dev
   # log importers (EgoDex HDF5) and their reference reader in tests
   libhdf5-dev python3-h5py
+  # ROS 2 bags: .db3 (SQLite) and compressed MCAP chunks and messages (zstd, lz4)
+  libsqlite3-dev libzstd-dev liblz4-dev
   # .npz archives (inflate) and the NumPy that writes the npy importer's test files
   zlib1g-dev python3-numpy
   # rendering: EGL + GL (Mesa llvmpipe where there is no GPU), OpenCV, levels of detail, video

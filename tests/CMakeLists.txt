@@ -61,6 +61,7 @@ add_executable(egotwin_tests
   replay/log/npy_importer_test.cc
   replay/log/pose_csv_importer_test.cc
   replay/log/aria_mps_importer_test.cc
+  replay/log/rosbag_test.cc
   replay/report/inspect_log_test.cc
   replay/report/mcap_writer_test.cc
   replay/log/calibration_poses_test.cc
@@ -163,6 +164,17 @@ add_test(NAME McapReadByTheMcapPackage COMMAND ${Python3_EXECUTABLE}
   ${CMAKE_CURRENT_SOURCE_DIR}/replay/report/mcap_check.py ${EGOTWIN_MCAP_PYTHON} $<TARGET_FILE:egotwin>
   ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
 set_tests_properties(McapReadByTheMcapPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# ROS 2 bags written by rosbags (PyPI) in every container and compression
+# the importer reads, imported to 1e-9, replayed against the robot and
+# exported (tests/replay/log/rosbag_check.py; the venv from
+# scripts/python-envs.sh; skips, saying why, without it).
+set(EGOTWIN_ROSBAG_PYTHON "${PROJECT_BINARY_DIR}/venvs/rosbag-tests/bin/python" CACHE FILEPATH
+  "Python of a venv with rosbags and mcap, for the ROS 2 bag import test")
+add_test(NAME RosbagsReadBack COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/replay/log/rosbag_check.py ${EGOTWIN_ROSBAG_PYTHON} $<TARGET_FILE:egotwin>
+  ${EGOTWIN_SOURCE_ASSETS})
+set_tests_properties(RosbagsReadBack PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The real LeRobot reads our exports (tests/python/, docs/datasets.md): the
 # first 2 s of every bundled log exported once (the fixture), then read by

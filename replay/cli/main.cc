@@ -19,6 +19,7 @@
 #include "replay/commands/commands.h"
 #include "replay/server/server.h"
 #include "replay/report/inspect.h"
+#include "replay/log/rosbag.h"
 #include "replay/report/inspect_log.h"
 #include "replay/cli/cli_options.h"
 #include "replay/cli/dataset_merge_command.h"
@@ -150,12 +151,15 @@ egotwin::replay::CommandHooks cliHooks() {
 
 using LogArgs = egotwin::replay::LogSource;
 void addLogOptions(CLI::App* cmd, LogArgs& a) {
-  cmd->add_option("log", a.log, "the log: native .jsonl or .csv (docs/log-format.md), or a file --from reads")
+  cmd->add_option("log", a.log,
+                  "the log: native .jsonl or .csv (docs/log-format.md), a ROS 2 bag (folder, .mcap or .db3), or a "
+                  "file --from reads")
       ->required();
   cmd->add_option("--from", a.from,
-                  "the log's format: native, manus-csv, egodex, keypoints-csv, npy, pose-csv, aria-mps (default: by "
-                  "extension and first line)")
-      ->check(CLI::IsMember({"native", "manus-csv", "egodex", "keypoints-csv", "npy", "pose-csv", "aria-mps"}));
+                  "the log's format: native, manus-csv, egodex, keypoints-csv, npy, pose-csv, aria-mps, rosbag2 "
+                  "(default: by extension and first line)")
+      ->check(CLI::IsMember(
+          {"native", "manus-csv", "egodex", "keypoints-csv", "npy", "pose-csv", "aria-mps", "rosbag2"}));
   cmd->add_option("--side", a.side, "the hand of a one-hand file (default: a _L/_R or left/right file-name suffix)")
       ->check(CLI::IsMember({"left", "right"}));
   cmd->add_option("--fps", a.fps, "frame rate of a keypoint CSV indexed by frame, or of a NumPy array (Hz)");
@@ -172,6 +176,10 @@ void addLogOptions(CLI::App* cmd, LogArgs& a) {
       ->check(CLI::IsMember({"s", "ms", "us", "ticks"}));
   cmd->add_option("--trajectory", a.trajectory,
                   "aria-mps: the MPS closed_loop_trajectory.csv (default: ../slam/ or beside the hand tracking file)");
+  cmd->add_option("--topic-map", a.topic_map,
+                  "rosbag2: the YAML that says which topic holds the robot's joints, the headset, the controllers "
+                  "and the gloves (default: /joint_states and the MANUS glove topics)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--calibration-overlay", a.calibration_overlay,
                   "an operator calibration from `egotwin calibrate`: the glove values corrected by its bias")
       ->check(CLI::ExistingFile);
@@ -317,6 +325,7 @@ int runImport(const ImportArgs& a) {
   egotwin::replay::writeLog(log, a.out);
   std::size_t samples = log.headset.size() + log.subtasks.size();
   for (int s = 0; s < 2; ++s) samples += log.glove[s].size() + log.controller[s].size() + log.keypoints[s].size();
+  samples += log.headset.size() + log.robot_state.samples.size();
   std::cout << "imported " << samples << " samples from " << a.log.log << " into " << a.out << "\n";
   for (const auto& [topic, text] : egotwin::replay::statedAssumptions(log.meta))
     std::cout << "  assumed " << topic << ": " << text << "\n";
@@ -331,10 +340,24 @@ struct InspectLogArgs {
 // Reads (or imports) the log and reports it; writes nothing.
 int runInspectLog(const InspectLogArgs& a) {
   egotwin::replay::LogReadReport read;
-  const auto log = a.log.open(&read);
   const auto format = egotwin::replay::logFormatOf(a.log.log, a.log.from);
-  const auto report =
+  // A bag's topics are listed even when no stream can be imported from
+  // them yet: they are what a topic map is written from.
+  nlohmann::json topics;
+  if (format == egotwin::replay::ImportFormat::kRosbag2) {
+    const egotwin::replay::RosBag bag(a.log.log);
+    topics = egotwin::replay::bagTopicsReport(bag);
+  }
+  egotwin::replay::TeleopLog log;
+  try {
+    log = a.log.open(&read);
+  } catch (const egotwin::replay::LogError&) {
+    if (!topics.is_null()) std::cout << (a.json ? topics.dump(2) + "\n" : egotwin::replay::bagTopicsText(topics));
+    throw;
+  }
+  auto report =
       egotwin::replay::inspectLogReport(log, read, format ? egotwin::replay::toString(*format) : "native");
+  if (!topics.is_null()) report["bag_topics"] = topics;
   std::cout << (a.json ? report.dump(2) + "\n" : egotwin::replay::inspectLogText(report));
   return 0;
 }

@@ -163,6 +163,7 @@ TeleopLog LogSource::open(LogReadReport* report) const {
   o.columns = columns;
   o.time_units = time_units;
   o.trajectory = trajectory;
+  o.topic_map = topic_map;
   TeleopLog opened = openLog(log, from, o, report);
   if (!calibration_overlay.empty())
     applyOperatorCalibration(opened, retarget::loadOperatorCalibration(calibration_overlay));
@@ -258,6 +259,19 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
     out << "  " << side << ": IK success " << s["ik_success"].get<double>() * 100 << "% of " << s["arm_frames"]
         << " arm frames, hand mapped on " << s["hand_frames"] << " frames, clamped on " << s["hand_clamped_frames"]
         << "\n";
+  }
+  if (summary.contains("robot_tracking")) {
+    const auto& real = summary["robot_tracking"];
+    std::string worst;
+    double worst_rms = -1;
+    for (const auto& [name, j] : real["joints"].items())
+      if (j["twin_rms"].get<double>() > worst_rms) {
+        worst_rms = j["twin_rms"].get<double>();
+        worst = name;
+      }
+    out << "  against the real robot: " << real["joints"].size() << " joints over " << real["frames"]
+        << " frames; the twin's worst rms " << (worst.empty() ? 0.0 : worst_rms) << " (" << (worst.empty() ? "-" : worst)
+        << "); " << real["joints_not_in_the_model"].size() << " recorded joint(s) not in the model\n";
   }
   if (!a.out.empty()) out << "  wrote " << a.out << "/{trajectory.csv, wrists.csv, actions.csv, summary.json}\n";
   if (mcap) out << "  wrote " << a.mcap << " (docs/foxglove.md)\n";

@@ -53,6 +53,7 @@ struct LogSource {
   std::string columns;             // pose-csv: the column map
   std::string time_units = "s";    // pose-csv: s, ms, us or ticks
   std::string trajectory;          // aria-mps: the closed-loop trajectory CSV
+  std::string topic_map;           // rosbag2: which topic holds what (docs/log-format.md)
   std::string calibration_overlay;  // an operator calibration (egotwin calibrate) applied to the glove values
 
   TeleopLog open(LogReadReport* report) const;

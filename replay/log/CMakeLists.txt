@@ -15,9 +15,14 @@ add_library(egotwin_log
   log_reader.cc
   log_writer.cc
   manus_csv_importer.cc
+  mcap_reader.cc
   npy_importer.cc
   npy_reader.cc
   pose_csv_importer.cc
+  ros_message.cc
+  rosbag.cc
+  rosbag_importer.cc
+  topic_map.cc
   synthetic_hands.cc
   synthetic_operator.cc
   synthetic_scenarios.cc
@@ -37,3 +42,7 @@ target_compile_definitions(egotwin_log PRIVATE
 # zlib inflates the deflated members of .npz archives (npy_reader.cc).
 find_package(ZLIB REQUIRED)
 target_link_libraries(egotwin_log PRIVATE ZLIB::ZLIB)
+# ROS 2 bags (rosbag.cc): SQLite reads .db3 files, zstd and lz4 inflate
+# compressed MCAP chunks and rosbag2's compressed messages and files.
+pkg_check_modules(BAGLIBS REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
+target_link_libraries(egotwin_log PRIVATE PkgConfig::BAGLIBS yaml-cpp)

@@ -96,7 +96,19 @@ TeleopLog parseCsv(std::string_view text, const std::string& name, LogReadReport
       r.addSubtask(num(0, "subtask start"), num(2, "subtask end"), f[3], line);
       return;
     }
+    if (stream == "robot_joints") {
+      if (values == 0) r.fail(line, "a robot_joints row is 0,robot_joints,name,name,...: it names no joint");
+      r.setRobotJoints(std::vector<std::string>(f.begin() + 2, f.end()), line);
+      return;
+    }
     const double t = num(0, "t");
+    if (stream == "robot_state") {
+      RobotJointSample s;
+      s.t = t;
+      for (size_t i = 2; i < f.size(); ++i) s.position.push_back(num(i, "robot position " + std::to_string(i - 2)));
+      r.addRobotState(std::move(s), line);
+      return;
+    }
     const size_t us = stream.find('_');
     const std::string kind = us == std::string::npos ? stream : stream.substr(0, us);
     const bool sided = kind == "glove" || kind == "controller" || kind == "keypoints";
@@ -129,7 +141,7 @@ TeleopLog parseCsv(std::string_view text, const std::string& name, LogReadReport
     }
     r.fail(line, "unknown stream '" + stream +
                      "' (valid: glove_left, glove_right, controller_left, controller_right, headset, "
-                     "keypoints_left, keypoints_right, subtask)");
+                     "keypoints_left, keypoints_right, subtask, robot_joints, robot_state)");
   });
   return r.finish();
 }

@@ -5,9 +5,25 @@
 #include <charconv>
 #include <cstdio>
 
+#include "retarget/xr_frames.h"
+
 namespace egotwin::replay::importers {
 
 using twin::HandSide;
+
+// Unity mirrors z (S X S, S = diag(1, 1, -1)); ROS (REP 103: x forward,
+// y left, z up) is a rotation, R = robotFromOpenXr()ᵀ: R X Rᵀ.
+Eigen::Isometry3d toOpenXr(const Eigen::Isometry3d& X, const std::string& convention) {
+  if (convention == "unity") return retarget::unityToOpenXr(X);
+  if (convention == "ros") {
+    const Eigen::Matrix3d R = retarget::robotFromOpenXr().transpose();
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    out.linear() = R * X.linear() * R.transpose();
+    out.translation() = R * X.translation();
+    return out;
+  }
+  return X;
+}
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

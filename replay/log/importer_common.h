@@ -3,6 +3,8 @@
 // warnings they collect, the side of a one-hand file, and a CSV reader.
 #pragma once
 
+#include <Eigen/Geometry>
+
 #include <array>
 #include <cstddef>
 #include <fstream>
@@ -93,6 +95,10 @@ class CsvReader {
   std::vector<std::string_view> fields_;  // into line_
 };
 
+// The pose in OpenXR axes (x right, y up, -z forward, right-handed), world
+// and body alike, from "unity", "ros" (REP 103) or "openxr" axes.
+Eigen::Isometry3d toOpenXr(const Eigen::Isometry3d& X, const std::string& convention);
+
 // One reader per format; each fills `warn` and returns the log.
 TeleopLog importManusCsv(const std::string& path, const ImportOptions& options, const Warnings& warn);
 TeleopLog importKeypointsCsv(const std::string& path, const ImportOptions& options, const Warnings& warn);
@@ -100,5 +106,6 @@ TeleopLog importEgoDex(const std::string& path, const ImportOptions& options, co
 TeleopLog importNpy(const std::string& path, const ImportOptions& options, const Warnings& warn);
 TeleopLog importPoseCsv(const std::string& path, const ImportOptions& options, const Warnings& warn);
 TeleopLog importAriaMps(const std::string& path, const ImportOptions& options, const Warnings& warn);
+TeleopLog importRosbag2(const std::string& path, const ImportOptions& options, const Warnings& warn);
 
 }  // namespace egotwin::replay::importers

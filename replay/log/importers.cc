@@ -23,16 +23,17 @@ const char* toString(ImportFormat format) {
     case ImportFormat::kNpy: return "npy";
     case ImportFormat::kPoseCsv: return "pose-csv";
     case ImportFormat::kAriaMps: return "aria-mps";
+    case ImportFormat::kRosbag2: return "rosbag2";
   }
   return "?";
 }
 
 ImportFormat parseImportFormat(const std::string& text) {
   for (ImportFormat f : {ImportFormat::kManusCsv, ImportFormat::kEgoDex, ImportFormat::kKeypointsCsv,
-                         ImportFormat::kNpy, ImportFormat::kPoseCsv, ImportFormat::kAriaMps})
+                         ImportFormat::kNpy, ImportFormat::kPoseCsv, ImportFormat::kAriaMps, ImportFormat::kRosbag2})
     if (text == toString(f)) return f;
   throw std::invalid_argument("unknown import format '" + text +
-                              "' (valid: manus-csv, egodex, keypoints-csv, npy, pose-csv, aria-mps)");
+                              "' (valid: manus-csv, egodex, keypoints-csv, npy, pose-csv, aria-mps, rosbag2)");
 }
 
 std::optional<HandSide> sideFromFileName(const std::string& path) {
@@ -87,9 +88,11 @@ TeleopLog importLog(const std::string& path, ImportFormat format, const ImportOp
     case ImportFormat::kNpy: log = importers::importNpy(path, options, warn); break;
     case ImportFormat::kPoseCsv: log = importers::importPoseCsv(path, options, warn); break;
     case ImportFormat::kAriaMps: log = importers::importAriaMps(path, options, warn); break;
+    case ImportFormat::kRosbag2: log = importers::importRosbag2(path, options, warn); break;
   }
   if (report) {
     report->of(LogStream::kHeadset).samples = log.headset.size();
+    report->of(LogStream::kRobotState).samples = log.robot_state.samples.size();
     for (HandSide side : kBothSides) {
       report->of(gloveStream(side)).samples = log.gloveOf(side).size();
       report->of(controllerStream(side)).samples = log.controllerOf(side).size();

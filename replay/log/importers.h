@@ -35,6 +35,12 @@
 //                  device frame turned into the headset frame), the
 //                  controller rebuilt from them, headset from the MPS
 //                  closed-loop trajectory (ImportOptions::trajectory).
+//   rosbag2        a ROS 2 bag (folder, .mcap or .db3): by the topic map,
+//                  robot_state from a JointState topic, headset and
+//                  controller[side] from PoseStamped or TF topics (turned
+//                  into OpenXR axes, controllers relative to the headset),
+//                  glove[side] from Float64MultiArray or MANUS ManusGlove
+//                  topics; t from the header stamps (or receive times).
 // Every importer records meta.extra["rate_hz"] (the median sample rate),
 // rebases t so that the first sample is at 0 s, and states what it assumed
 // about the file (frames, units, conventions, time) as
@@ -52,8 +58,8 @@
 
 namespace egotwin::replay {
 
-enum class ImportFormat { kManusCsv, kEgoDex, kKeypointsCsv, kNpy, kPoseCsv, kAriaMps };
-// "manus-csv", "egodex", "keypoints-csv", "npy", "pose-csv", "aria-mps".
+enum class ImportFormat { kManusCsv, kEgoDex, kKeypointsCsv, kNpy, kPoseCsv, kAriaMps, kRosbag2 };
+// "manus-csv", "egodex", "keypoints-csv", "npy", "pose-csv", "aria-mps", "rosbag2".
 const char* toString(ImportFormat format);
 // The inverse; throws std::invalid_argument listing the valid names.
 ImportFormat parseImportFormat(const std::string& text);
@@ -86,6 +92,8 @@ struct ImportOptions {
   // aria-mps: the MPS closed-loop trajectory CSV; "": found beside the hand
   // tracking file (../slam/closed_loop_trajectory.csv or in its folder).
   std::string trajectory;
+  // rosbag2: the topic map (topic_map.h); "": the defaults the bag's topics give.
+  std::string topic_map;
 };
 
 // Metadata keys an importer states its assumptions under: "assumed.frames",

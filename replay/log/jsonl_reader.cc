@@ -160,6 +160,26 @@ class JsonLineReader {
     r_.addKeypoints(s, k, line_);
   }
 
+  void robotJoints() const {
+    allow({"type", "names"}, "robot_joints");
+    const json& names = field("names", "robot_joints", "the robot's joint names");
+    if (!names.is_array()) r_.fail(line_, "'names' must be a list of joint names, got " + names.dump());
+    std::vector<std::string> out;
+    for (const json& n : names) {
+      if (!n.is_string()) r_.fail(line_, "'names' must hold text only, got " + n.dump());
+      out.push_back(n.get<std::string>());
+    }
+    r_.setRobotJoints(std::move(out), line_);
+  }
+
+  void robotState() const {
+    allow({"type", "t", "position"}, "robot_state");
+    RobotJointSample s;
+    s.t = time("t", "robot_state");
+    s.position = numbers(field("position", "robot_state", "one position per robot joint, rad or m"), "'position'", -1);
+    r_.addRobotState(std::move(s), line_);
+  }
+
   void subtask() const {
     allow({"type", "start", "end", "text"}, "subtask");
     const double start = time("start", "subtask"), end = time("end", "subtask");
@@ -217,9 +237,13 @@ TeleopLog parseJsonLines(std::string_view text, const std::string& name, LogRead
     else if (type == "keypoints") j.keypoints();
     else if (type == "subtask") j.subtask();
     else if (type == "task") j.task();
+    else if (type == "robot_joints") j.robotJoints();
+    else if (type == "robot_state") j.robotState();
     else if (type == "meta") r.fail(line, "a second meta line: a log has one, the first line");
     else
-      r.fail(line, "unknown type '" + type + "' (valid: meta, task, glove, controller, headset, keypoints, subtask)");
+      r.fail(line, "unknown type '" + type +
+                       "' (valid: meta, task, glove, controller, headset, keypoints, subtask, robot_joints, "
+                       "robot_state)");
   });
   if (!meta_seen) r.fail(0, "no meta line: expected {\"type\": \"meta\", ...} as the first line");
   return r.finish();

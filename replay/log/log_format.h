@@ -55,6 +55,9 @@ class LogReader {
   void addHeadset(const PoseSample& p, long line);
   void addKeypoints(twin::HandSide side, const KeypointSample& k, long line);
   void addSubtask(double start, double end, std::string text, long line);
+  // The robot's joints: named once, before their first sample.
+  void setRobotJoints(std::vector<std::string> names, long line);
+  void addRobotState(RobotJointSample sample, long line);
 
   double confidence(double c, long line) const;
 
@@ -80,6 +83,7 @@ class LogReader {
   TeleopLog log_;
   std::set<std::string> meta_seen_;
   bool task_seen_ = false;
+  long robot_joints_line_ = 0;
   std::array<std::vector<long>, kLogStreams> lines_;
   std::array<std::pair<long, std::string>, 2> first_glitch_;
   std::size_t pending_renormalised_ = 0;

@@ -9,6 +9,8 @@ std::optional<ImportFormat> logFormatOf(const std::string& path, const std::stri
   if (from == "native") return std::nullopt;
   if (!from.empty()) return parseImportFormat(from);
   const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".mcap" || ext == ".db3" || std::filesystem::is_directory(path))
+    return ImportFormat::kRosbag2;
   if (ext == ".h5" || ext == ".hdf5") return ImportFormat::kEgoDex;
   if (ext == ".npy" || ext == ".npz") return ImportFormat::kNpy;
   if (ext != ".csv") return std::nullopt;

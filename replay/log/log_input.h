@@ -12,7 +12,8 @@
 namespace egotwin::replay {
 
 // The format a file is in: `from` when given ("native", "manus-csv",
-// "egodex", "keypoints-csv"), else .h5/.hdf5 is EgoDex, .jsonl native, and
+// "egodex", "keypoints-csv", ...), else a folder (with metadata.yaml, or
+// .mcap or .db3 files) or a .mcap or .db3 file is a ROS 2 bag, .h5/.hdf5 is EgoDex, .jsonl native, and
 // a .csv by its first line (MANUS Core's `Frame,Elapsed_Time_In_Milliseconds`,
 // a keypoints header `frame|t,j0_x` with or without left_/right_, else native).
 // Returns nullopt for native.

@@ -28,10 +28,11 @@ enum class LogStream {
   kHeadset,
   kKeypointsLeft,
   kKeypointsRight,
+  kRobotState,
 };
-inline constexpr int kLogStreams = 7;
+inline constexpr int kLogStreams = 8;
 // "glove_left", "glove_right", "controller_left", "controller_right",
-// "headset", "keypoints_left", "keypoints_right".
+// "headset", "keypoints_left", "keypoints_right", "robot_state".
 const char* toString(LogStream stream);
 // The per-side streams of a side.
 LogStream gloveStream(twin::HandSide side);

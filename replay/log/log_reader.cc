@@ -30,7 +30,7 @@ const char* const kMetaKeys[] = {"operator",    "robot",        "hand",         
 
 const char* const kStreamNames[kLogStreams] = {"glove_left",       "glove_right", "controller_left",
                                                "controller_right", "headset",     "keypoints_left",
-                                               "keypoints_right"};
+                                               "keypoints_right", "robot_state"};
 
 bool isMetaKey(const std::string& key) {
   return std::find(std::begin(kMetaKeys), std::end(kMetaKeys), key) != std::end(kMetaKeys);
@@ -142,6 +142,28 @@ void LogReader::addKeypoints(HandSide side, const KeypointSample& k, long line) 
   noteSample(keypointsStream(side), line);
 }
 
+void LogReader::setRobotJoints(std::vector<std::string> names, long line) {
+  if (robot_joints_line_) fail(line, "a second robot_joints line (the first is line " +
+                                         std::to_string(robot_joints_line_) + "): a log names its robot joints once");
+  if (names.empty()) fail(line, "robot_joints names no joint");
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (names[i] == names[j]) fail(line, "robot_joints names '" + names[i] + "' twice");
+  log_.robot_state.names = std::move(names);
+  robot_joints_line_ = line;
+}
+
+void LogReader::addRobotState(RobotJointSample sample, long line) {
+  if (!robot_joints_line_)
+    fail(line, "a robot_state sample before the robot_joints line that names its joints");
+  if (sample.position.size() != log_.robot_state.names.size())
+    fail(line, "robot_state has " + std::to_string(sample.position.size()) + " positions; robot_joints (line " +
+                   std::to_string(robot_joints_line_) + ") names " +
+                   std::to_string(log_.robot_state.names.size()) + " joints");
+  log_.robot_state.samples.push_back(std::move(sample));
+  noteSample(LogStream::kRobotState, line);
+}
+
 void LogReader::addSubtask(double start, double end, std::string text, long line) {
   if (end < start)
     fail(line, "subtask ends (" + formatNumber(end) + " s) before it starts (" + formatNumber(start) + " s)");
@@ -238,6 +260,7 @@ TeleopLog LogReader::finish() {
     finishStream(log_.keypointsOf(side), keypointsStream(side));
   }
   finishStream(log_.headset, LogStream::kHeadset);
+  finishStream(log_.robot_state.samples, LogStream::kRobotState);
   for (HandSide side : {HandSide::kLeft, HandSide::kRight}) {
     const int i = side == HandSide::kLeft ? 0 : 1;
     const LogStream s = gloveStream(side);

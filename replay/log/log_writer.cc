@@ -63,6 +63,23 @@ class LineWriter {
     finish(out, json_ ? "]}" : "");
   }
 
+  void robotState(std::string& out, const RobotJoints& robot, size_t i) const {
+    const RobotJointSample& s = robot.samples[i];
+    const std::string what = "robot_state at t = " + formatNumber(s.t);
+    if (s.position.size() != robot.names.size())
+      throw std::invalid_argument("cannot write " + what + ": " + std::to_string(s.position.size()) +
+                                  " positions for " + std::to_string(robot.names.size()) + " joints");
+    checkFinite(s.t, what);
+    out += json_ ? "{\"type\": \"robot_state\", \"t\": " + formatNumber(s.t) + ", \"position\": ["
+                 : formatNumber(s.t) + ",robot_state";
+    for (size_t j = 0; j < s.position.size(); ++j) {
+      checkFinite(s.position[j], what);
+      out += json_ ? (j ? ", " : "") : ",";
+      out += formatNumber(s.position[j]);
+    }
+    out += json_ ? "]}\n" : "\n";
+  }
+
   void keypoints(std::string& out, HandSide side, const KeypointSample& k) const {
     const std::string what = std::string("keypoints_") + twin::toString(side) + " at t = " + formatNumber(k.t);
     start(out, "keypoints", side, k.t, what);
@@ -143,6 +160,12 @@ void writeHeader(std::string& out, const TeleopLog& log, LogEncoding e) {
       out += "{\"type\": \"subtask\", \"start\": " + formatNumber(s.start) + ", \"end\": " + formatNumber(s.end) +
              ", \"text\": " + jsonString(s.text) + "}\n";
     }
+    if (!log.robot_state.names.empty()) {
+      out += "{\"type\": \"robot_joints\", \"names\": [";
+      for (size_t i = 0; i < log.robot_state.names.size(); ++i)
+        out += (i ? ", " : "") + jsonString(log.robot_state.names[i]);
+      out += "]}\n";
+    }
     return;
   }
   auto noNewline = [](const std::string& what, const std::string& v) {
@@ -168,6 +191,16 @@ void writeHeader(std::string& out, const TeleopLog& log, LogEncoding e) {
     for (char c : s.text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
     out += formatNumber(s.start) + ",subtask," + formatNumber(s.end) + "," + quoted + "\"\n";
   }
+  if (!log.robot_state.names.empty()) {
+    out += "0,robot_joints";
+    for (const std::string& n : log.robot_state.names) {
+      noNewline("robot joint '" + n + "'", n);
+      if (n.find_first_of(",\"") != std::string::npos)
+        throw std::invalid_argument("cannot write robot joint '" + n + "' to CSV: it holds a comma or a quote");
+      out += "," + n;
+    }
+    out += "\n";
+  }
 }
 
 }  // namespace
@@ -187,6 +220,7 @@ std::string formatLog(const TeleopLog& log, LogEncoding encoding) {
       case LogStream::kHeadset: return log.headset.size();
       case LogStream::kKeypointsLeft: return log.keypoints[0].size();
       case LogStream::kKeypointsRight: return log.keypoints[1].size();
+      case LogStream::kRobotState: return log.robot_state.samples.size();
     }
     return 0;
   };
@@ -199,6 +233,7 @@ std::string formatLog(const TeleopLog& log, LogEncoding encoding) {
       case LogStream::kHeadset: return log.headset[i].t;
       case LogStream::kKeypointsLeft: return log.keypoints[0][i].t;
       case LogStream::kKeypointsRight: return log.keypoints[1][i].t;
+      case LogStream::kRobotState: return log.robot_state.samples[i].t;
     }
     return 0;
   };
@@ -217,6 +252,7 @@ std::string formatLog(const TeleopLog& log, LogEncoding encoding) {
       case LogStream::kHeadset: w.pose(out, "headset", nullptr, log.headset[i]); break;
       case LogStream::kKeypointsLeft: w.keypoints(out, left, log.keypoints[0][i]); break;
       case LogStream::kKeypointsRight: w.keypoints(out, right, log.keypoints[1][i]); break;
+      case LogStream::kRobotState: w.robotState(out, log.robot_state, i); break;
     }
   }
   return out;

@@ -113,21 +113,6 @@ ColumnMap mapColumns(const std::string& path, const std::string& spec, const std
   return m;
 }
 
-// The pose in OpenXR axes (x right, y up, -z forward, right-handed), world
-// and body alike. Unity mirrors z (S X S, S = diag(1, 1, -1)); ROS (REP 103:
-// x forward, y left, z up) is a rotation, R = robotFromOpenXr()ᵀ: R X Rᵀ.
-Eigen::Isometry3d toOpenXr(const Eigen::Isometry3d& X, const std::string& convention) {
-  if (convention == "unity") return retarget::unityToOpenXr(X);
-  if (convention == "ros") {
-    const Eigen::Matrix3d R = retarget::robotFromOpenXr().transpose();
-    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-    out.linear() = R * X.linear() * R.transpose();
-    out.translation() = R * X.translation();
-    return out;
-  }
-  return X;
-}
-
 // s per unit of the time column.
 double secondsPer(const std::string& units) {
   if (units == "ms") return 1e-3;

@@ -46,6 +46,19 @@ struct KeypointSample {
   double confidence = 1;        // 0-1, the lowest per-keypoint tracking confidence (1: none given)
 };
 
+// The robot's own joint positions, as a recording of the real robot holds
+// them (a ROS 2 bag's sensor_msgs/JointState): what a replay compares its
+// twin against. Every sample has one position per name.
+struct RobotJointSample {
+  double t = 0;                   // s
+  std::vector<double> position;   // rad (revolute) or m (prismatic), in RobotJoints::names order
+};
+struct RobotJoints {
+  std::vector<std::string> names;  // joint names as the robot publishes them
+  std::vector<RobotJointSample> samples;
+  bool empty() const { return samples.empty(); }
+};
+
 struct Subtask {
   double start = 0, end = 0;  // s
   std::string text;
@@ -77,6 +90,7 @@ struct TeleopLog {
   std::array<std::vector<PoseSample>, 2> controller;      // [side], in the headset frame
   std::vector<PoseSample> headset;                        // in the world, optional
   std::array<std::vector<KeypointSample>, 2> keypoints;   // [side], optional
+  RobotJoints robot_state;                                // the real robot's measured joints, optional
   std::vector<Subtask> subtasks;
 
   static int index(twin::HandSide side) { return side == twin::HandSide::kLeft ? 0 : 1; }
@@ -101,6 +115,7 @@ inline void keepFirstSeconds(TeleopLog& log, double seconds) {
     first(log.keypoints[s]);
   }
   first(log.headset);
+  first(log.robot_state.samples);
   if (!std::isfinite(start)) return;
   const double end = start + seconds;
   auto cut = [end](auto& samples) {
@@ -113,6 +128,7 @@ inline void keepFirstSeconds(TeleopLog& log, double seconds) {
     cut(log.keypoints[s]);
   }
   cut(log.headset);
+  cut(log.robot_state.samples);
   log.subtasks.erase(std::remove_if(log.subtasks.begin(), log.subtasks.end(),
                                     [end](const Subtask& x) { return x.start >= end; }),
                      log.subtasks.end());

@@ -77,6 +77,7 @@ Timeline::Timeline(const TeleopLog& log, const TimelineOptions& options) : log_(
     gather(keypointsStream(side), log_.keypointsOf(side));
   }
   gather(LogStream::kHeadset, log_.headset);
+  gather(LogStream::kRobotState, log_.robot_state.samples);
   std::stable_sort(log_.subtasks.begin(), log_.subtasks.end(),
                    [](const Subtask& a, const Subtask& b) { return a.start < b.start; });
 
@@ -90,9 +91,13 @@ Timeline::Timeline(const TeleopLog& log, const TimelineOptions& options) : log_(
     if (!r.present) continue;
     r.first_t = ts.front();
     r.last_t = ts.back();
-    t0_ = any ? std::min(t0_, r.first_t) : r.first_t;
-    t1_ = any ? std::max(t1_, r.last_t) : r.last_t;
-    any = true;
+    // The replay's span is its inputs': the robot's own record is compared
+    // against, not replayed.
+    if (si != static_cast<int>(LogStream::kRobotState)) {
+      t0_ = any ? std::min(t0_, r.first_t) : r.first_t;
+      t1_ = any ? std::max(t1_, r.last_t) : r.last_t;
+      any = true;
+    }
     std::vector<double> dts;
     dts.reserve(ts.size());
     for (std::size_t i = 1; i < ts.size(); ++i) {

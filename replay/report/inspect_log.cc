@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "replay/log/importers.h"
+#include "replay/log/rosbag.h"
 #include "replay/log/timeline.h"
 
 namespace egotwin::replay {
@@ -73,6 +74,30 @@ json inspectLogReport(const TeleopLog& log, const LogReadReport& read, const std
           {"warnings", read.warnings}};
 }
 
+json bagTopicsReport(const RosBag& bag) {
+  json topics = json::array();
+  for (const BagTopic& t : bag.topics()) {
+    const double span = static_cast<double>(t.last_ns - t.first_ns) * 1e-9;
+    topics.push_back({{"name", t.name},
+                      {"type", t.type},
+                      {"messages", t.messages},
+                      {"rate_hz", t.messages > 1 && span > 0 ? static_cast<double>(t.messages - 1) / span : 0.0},
+                      {"definition", t.definition_encoding.empty() ? "none" : t.definition_encoding}});
+  }
+  return topics;
+}
+
+std::string bagTopicsText(const json& topics) {
+  std::string out = "  bag topic                            type                                  messages    rate Hz\n";
+  char line[512];
+  for (const json& t : topics) {
+    std::snprintf(line, sizeof line, "  %-36s %-36s %9zu %10.3f\n", t["name"].get<std::string>().c_str(),
+                  t["type"].get<std::string>().c_str(), t["messages"].get<std::size_t>(), t["rate_hz"].get<double>());
+    out += line;
+  }
+  return out;
+}
+
 std::string inspectLogText(const json& r) {
   std::string out;
   char line[256];
@@ -95,6 +120,7 @@ std::string inspectLogText(const json& r) {
   for (const auto& [k, v] : r["metadata"].items())
     if (!v.get<std::string>().empty()) out += "  " + k + ": " + v.get<std::string>() + "\n";
   for (const auto& w : r["warnings"]) out += "  warning: " + w.get<std::string>() + "\n";
+  if (r.contains("bag_topics")) out += bagTopicsText(r["bag_topics"]);
   return out;
 }
 

@@ -27,4 +27,12 @@ namespace egotwin::replay {
 nlohmann::json inspectLogReport(const TeleopLog& log, const LogReadReport& read, const std::string& format);
 std::string inspectLogText(const nlohmann::json& report);
 
+class RosBag;
+// A ROS 2 bag's topics, as `inspect-log` lists them beside the streams
+// imported from them: [{"name", "type", "messages", "rate_hz" (from the
+// receive times), "definition" (the encoding it embeds, or "none")}].
+nlohmann::json bagTopicsReport(const RosBag& bag);
+// Their text rendering, a line per topic.
+std::string bagTopicsText(const nlohmann::json& topics);
+
 }  // namespace egotwin::replay

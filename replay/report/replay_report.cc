@@ -58,6 +58,15 @@ ReplayReport::ReplayReport(const Replay& replay, const Timeline& timeline, const
     trajectory_ += "," + j + ".target," + j + ".achieved";
   }
   trajectory_ += "\n";
+  const RobotJoints& real = timeline.log().robot_state;
+  if (!real.empty())
+    for (std::size_t r = 0; r < real.names.size(); ++r) {
+      int coordinate = -1;
+      for (int c = 0; c < m.nq; ++c)
+        if (m.joint_name[m.q_joint[c]] == real.names[r]) coordinate = c;
+      if (coordinate < 0) real_unmatched_.push_back(real.names[r]);
+      else real_.push_back(RealJoint{real.names[r], static_cast<int>(r), coordinate});
+    }
   wrists_ = "frame,t";
   actions_ = "frame,t";
   for (int s = 0; s < 2; ++s) {
@@ -90,6 +99,7 @@ void ReplayReport::add(const ReplayFrame& f) {
   repaired_ += f.repair.changed;
   repair_failed_ += f.repair.failed;
   repair_change_max_ = std::max(repair_change_max_, f.repair.max_joint_change);
+  addRealRobot(f);
   const twin::RobotModel& m = replay_.model();
   ++frames_;
   char head[64];
@@ -158,6 +168,27 @@ void ReplayReport::add(const ReplayFrame& f) {
   actions_ += "\n";
 }
 
+void ReplayReport::addRealRobot(const ReplayFrame& f) {
+  const std::vector<RobotJointSample>& samples = timeline_.log().robot_state.samples;
+  if (real_.empty() || samples.empty() || f.t < samples.front().t || f.t > samples.back().t) return;
+  const auto after = std::lower_bound(samples.begin(), samples.end(), f.t,
+                                      [](const RobotJointSample& s, double t) { return s.t < t; });
+  const auto before = after == samples.begin() ? after : after - 1;
+  const double span = after->t - before->t;
+  const double a = span > 0 ? (f.t - before->t) / span : 1.0;
+  ++real_frames_;
+  for (RealJoint& j : real_) {
+    const auto r = static_cast<std::size_t>(j.record);
+    const double q_real = (1 - a) * before->position[r] + a * after->position[r];
+    const double twin = std::abs(f.q_achieved[j.coordinate] - q_real);
+    const double target = std::abs(f.q_target[j.coordinate] - q_real);
+    j.twin_max = std::max(j.twin_max, twin);
+    j.twin_sq += twin * twin;
+    j.target_max = std::max(j.target_max, target);
+    j.target_sq += target * target;
+  }
+}
+
 nlohmann::json ReplayReport::summary() const {
   const twin::RobotModel& m = replay_.model();
   nlohmann::json j;
@@ -201,6 +232,17 @@ nlohmann::json ReplayReport::summary() const {
     tracking[group] = {{"max_rad", max}, {"rms_rad", std::sqrt(sq / n)}};
   }
   j["tracking_error"] = tracking;
+  if (!timeline_.log().robot_state.empty()) {
+    nlohmann::json joints = nlohmann::json::object();
+    const double n = static_cast<double>(std::max<std::size_t>(real_frames_, 1));
+    for (const RealJoint& r : real_)
+      joints[r.name] = {{"twin_rms", std::sqrt(r.twin_sq / n)},     {"twin_max", r.twin_max},
+                        {"target_rms", std::sqrt(r.target_sq / n)}, {"target_max", r.target_max}};
+    j["robot_tracking"] = {{"frames", real_frames_},
+                           {"units", "rad (revolute), m (prismatic)"},
+                           {"joints", joints},
+                           {"joints_not_in_the_model", real_unmatched_}};
+  }
   if (replay_.options().repair)
     j["repair"] = {{"frames_repaired", repaired_},
                    {"frames_failed", repair_failed_},

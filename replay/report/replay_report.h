@@ -6,7 +6,8 @@
 //        out DIR/trajectory.csv (targets and achieved q per coordinate),
 //            DIR/wrists.csv (wrist poses, IK residuals, stream use, clamps),
 //            DIR/actions.csv (commanded and achieved {p, r6d, q} per hand, head frame),
-//            DIR/summary.json.
+//            DIR/summary.json (with `robot_tracking` where the log holds the
+//            real robot's joints: the twin and the targets against them).
 // Numbers are printed with 9 significant digits: the same replay gives the
 // same bytes.
 #pragma once
@@ -44,6 +45,18 @@ class ReplayReport {
   SideStats stats_[2];
   std::vector<double> track_max_, track_sq_;  // per coordinate
   std::size_t frames_ = 0;
+  // The real robot's record (TeleopLog::robot_state), per joint it shares
+  // with the model: |achieved - real| and |target - real| at each frame
+  // within the record's span, the record interpolated linearly.
+  struct RealJoint {
+    std::string name;
+    int record = -1, coordinate = -1;  // index in the record, in q
+    double twin_max = 0, twin_sq = 0, target_max = 0, target_sq = 0;
+  };
+  void addRealRobot(const ReplayFrame& f);
+  std::vector<RealJoint> real_;
+  std::vector<std::string> real_unmatched_;  // recorded joints the model does not have
+  std::size_t real_frames_ = 0;
   std::size_t repaired_ = 0, repair_failed_ = 0;  // with repair on
   double repair_change_max_ = 0;                  // rad
 };

@@ -543,6 +543,9 @@ void addAuditCommand(CLI::App& app, Invocation& inv) {
                         "wrist calibration file (default: assets/calibration/quest_r1pro.yaml)");
   audit_cmd->add_option("--rate", audit.rate, "frame rate of the audit clock (Hz)")->capture_default_str();
   audit_cmd->add_option("--out", audit.out, "output folder")->required();
+  audit_cmd->add_option("--mcap", audit.mcap,
+                        "also write the audit as an MCAP file Foxglove opens: the robot in the audited poses, each "
+                        "contact as a red marker sized by its depth, and the per-frame figures (docs/foxglove.md)");
   audit_cmd->add_flag("--repair", audit.repair,
                       "also repair each mapped pose to the nearest one within the limits with no pair overlapping "
                       "(docs/repair.md), and report before and after");

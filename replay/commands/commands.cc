@@ -15,6 +15,7 @@
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
 #include "replay/pipeline/replay_engine.h"
+#include "replay/report/audit_mcap.h"
 #include "replay/report/replay_mcap.h"
 #include "replay/report/replay_report.h"
 #if EGOTWIN_HAVE_EGL
@@ -311,6 +312,11 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
   const std::size_t total = timeline.frameCount() * mappings.size();
   std::size_t done = 0;
   options.on_frame = [&] { step(hooks, "audit", ++done, total); };
+  std::optional<AuditMcap> mcap;
+  if (!a.mcap.empty()) {
+    mcap.emplace(a.mcap, model);
+    options.on_audited = [&mcap](const AuditedFrame& f) { mcap->add(f); };
+  }
   const auto report = auditLog(timeline, model, mappings, calibration, assets + "/maps", a.out,
                                fs::path(a.log.log).filename().string(), options);
   std::ostream& out = textOut(hooks);
@@ -326,6 +332,10 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
           << " rad\n";
   }
   out << "  wrote " << a.out << "/{report.json, frames.csv, audit.png}\n";
+  if (mcap) {
+    mcap->close();
+    out << "  wrote " << a.mcap << " (docs/foxglove.md)\n";
+  }
   return report;
 }
 

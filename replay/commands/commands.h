@@ -72,7 +72,7 @@ struct ReplayCommand {
   int solver_iterations = 100;
   bool no_limit_rows = false;
   bool repair = false;  // each frame's hand targets repaired (twin/pose_repair.h) before the twin follows them
-  std::string mcap;     // also an MCAP file of the run (replay/report/replay_mcap.h); replay only
+  std::string mcap;     // also an MCAP file of the run (replay/report/replay_mcap.h); with render, its images too
 };
 
 struct AuditCommand {
@@ -84,6 +84,7 @@ struct AuditCommand {
   std::string out;
   double rate = 100;  // Hz
   bool repair = false;  // also repair each mapped pose (twin/pose_repair.h) and report before and after
+  std::string mcap;     // also an MCAP file of the audit: the robot, contacts, figures (replay/report/audit_mcap.h)
 };
 
 struct RenderCommand {

@@ -6,6 +6,7 @@ add_library(egotwin_report
   inspect_log.cc
   mcap_writer.cc
   replay_mcap.cc
+  audit_mcap.cc
   replay_report.cc
 )
 target_link_libraries(egotwin_report PUBLIC egotwin_pipeline)

@@ -70,7 +70,7 @@ class MappingAudit {
  public:
   MappingAudit(const AuditContext& c, const std::string& name, std::array<std::shared_ptr<const retarget::HandMap>, 2> maps,
                int index)
-      : c_(c), name_(name), maps_(std::move(maps)), data_(*c.model),
+      : c_(c), name_(name), maps_(std::move(maps)), index_(index), data_(*c.model),
         depth_series_{name, chartColour(index), {}}, limit_series_{name, chartColour(index), {}},
         repaired_series_{name, chartColour(index), {}} {
     // The map's own repair: block where it has one (both hands share the file).
@@ -88,6 +88,7 @@ class MappingAudit {
     const bool validated = validate(f, f.q_target, dir_mean, pinch_mean, before_);
     depth_series_.y.push_back(max_depth);
     limit_series_.y.push_back(excess);
+    if (c_.options.on_audited) c_.options.on_audited(AuditedFrame{name_, index_, f, close_, max_depth, excess});
     csv += std::to_string(f.index) + "," + fmt(f.t) + "," + name_ + "," + std::to_string(close_.size()) + "," +
            fmt(max_depth) + "," + fmt(excess) + "," + (validated ? fmt(dir_mean) : "") + "," +
            (pinch_n_ ? fmt(pinch_mean) : "") + "," + pair_list;
@@ -120,6 +121,7 @@ class MappingAudit {
   const AuditContext& c_;
   std::string name_;
   std::array<std::shared_ptr<const retarget::HandMap>, 2> maps_;
+  int index_;
   twin::KinematicsData data_;
   twin::CollisionCache cache_;
   std::vector<twin::LinkPairDistance> close_;

@@ -20,17 +20,32 @@
 #include <vector>
 
 #include "replay/log/timeline.h"
+#include "replay/pipeline/replay_engine.h"
 #include "retarget/wrist_pose.h"
 #include "twin/pose_repair.h"
 #include "twin/robot_model.h"
+#include "twin/self_collision.h"
 
 namespace egotwin::replay {
+
+// One audited frame of one mapping, as the audit saw it.
+struct AuditedFrame {
+  const std::string& mapping;
+  int mapping_index = 0;                                // in the order given
+  const ReplayFrame& frame;                             // its q_target is the audited pose
+  const std::vector<twin::LinkPairDistance>& contacts;  // the pairs found overlapping (distance < 0) or touching
+  double max_depth = 0;                                 // m
+  double limit_excess = 0;                              // rad, before clamping
+};
 
 struct AuditOptions {
   int worst_frames = 10;  // listed per mapping
   std::vector<twin::HandSide> sides = {twin::HandSide::kLeft, twin::HandSide::kRight};
   // After each audited frame of each mapping (progress, cancel: it may throw to stop the audit).
   std::function<void()> on_frame;
+  // Each audited frame of each mapping with what was found in it (the
+  // audit's MCAP output, audit_mcap.h).
+  std::function<void(const AuditedFrame&)> on_audited;
   // Set: each frame's mapped pose is also repaired (twin/pose_repair.h), with
   // these settings unless the mapping's file has a repair: block, and
   // each mapping's report gains a `repair` block (after repair: frames in

@@ -162,6 +162,16 @@ void ReplayMcap::add(const ReplayFrame& f) {
   joints(targets_, f.q_target);
 }
 
+std::uint16_t ReplayMcap::channel(const std::string& topic, const std::string& schema_name, const json& schema) {
+  auto it = schemas_.find(schema_name);
+  if (it == schemas_.end()) it = schemas_.emplace(schema_name, mcap_.addSchema(schema_name, "jsonschema", schema.dump())).first;
+  return mcap_.addChannel(topic, it->second, "json");
+}
+
+void ReplayMcap::write(std::uint16_t channel, double t, const std::string& json) {
+  mcap_.write(channel, nanoseconds(t), json);
+}
+
 void ReplayMcap::close() { mcap_.close(); }
 
 }  // namespace egotwin::replay

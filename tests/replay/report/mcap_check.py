@@ -1,4 +1,5 @@
-"""`egotwin replay --mcap` read back by the `mcap` package (PyPI), not by us.
+"""`egotwin replay --mcap` and `egotwin audit --mcap` read back by the `mcap`
+package (PyPI), not by us.
 
 usage: mcap_check.py PYTHON EGOTWIN_EXE LOG
 
@@ -8,7 +9,11 @@ reads the file with mcap's reader: the summary's statistics, every schema
 and message decoded (JSON against its JSON schema's fields), at least one
 message per replay frame on /tf and /joint_states, every link in each
 frame's transforms, the URDF on /robot_description, and the joint states
-equal to trajectory.csv's achieved values (1e-8: its 9 digits). Exits 77
+equal to trajectory.csv's achieved values (1e-8: its 9 digits). Then audits LOG with two mappings and --mcap: per
+mapping a foxglove.SceneUpdate and an egotwin.AuditFigures message per
+audited frame, the figures equal to frames.csv's (deepest penetration to
+its 9 digits), a red sphere per overlapping pair, the robot on /tf for
+every frame. Exits 77
 (ctest: skipped), saying why, where the venv lacks mcap.
 """
 import os
@@ -70,6 +75,65 @@ if not failures:
 sys.exit(1 if failures else 0)
 '''
 
+AUDIT_READER = r'''
+import csv, json, sys
+from mcap.reader import make_reader
+path, frames_csv = sys.argv[1], sys.argv[2]
+rows = list(csv.DictReader(open(frames_csv)))
+failures = []
+figures, spheres, tf = {}, {}, 0
+with open(path, "rb") as f:
+    reader = make_reader(f)
+    summary = reader.get_summary()
+    names = {s.name for s in summary.schemas.values()}
+    for name in ("foxglove.SceneUpdate", "egotwin.AuditFigures", "foxglove.FrameTransforms"):
+        if name not in names:
+            failures.append(f"no schema {name}")
+    for schema, channel, message in reader.iter_messages(log_time_order=False):
+        data = json.loads(message.data)
+        if channel.topic == "/tf":
+            tf += 1
+        elif channel.topic.endswith("/figures"):
+            figures.setdefault(data["mapping"], []).append(data)
+        elif channel.topic.endswith("/contacts"):
+            mapping = channel.topic.split("/")[2]
+            entity = data["entities"][0]
+            for key in ("spheres", "cubes", "lines", "texts", "arrows", "cylinders", "triangles", "models"):
+                if key not in entity:
+                    failures.append(f"{channel.topic}: entity without {key}")
+            for sp in entity["spheres"]:
+                if sp["color"]["r"] != 1 or sp["size"]["x"] < 0.002:
+                    failures.append(f"{channel.topic}: sphere {sp}")
+            spheres.setdefault(mapping, []).append(len(entity["spheres"]))
+by_mapping = {}
+for r in rows:
+    by_mapping.setdefault(r["mapping"], []).append(r)
+if set(by_mapping) != set(figures):
+    failures.append(f"mappings {sorted(figures)} in the file, {sorted(by_mapping)} in frames.csv")
+worst = 0.0
+for mapping, mrows in by_mapping.items():
+    got = figures.get(mapping, [])
+    if len(got) != len(mrows):
+        failures.append(f"{mapping}: {len(got)} figures for {len(mrows)} audited frames")
+    for r, g in zip(mrows, got):
+        worst = max(worst, abs(float(r["max_depth_m"]) - g["max_depth_m"]) / max(1e-12, abs(g["max_depth_m"])))
+        if (g["max_depth_m"] > 0) != (g["contacts"] > 0):
+            failures.append(f"{mapping} frame {g['frame']}: {g['contacts']} contacts at depth {g['max_depth_m']}")
+    if [g["contacts"] for g in got] != spheres.get(mapping, []):
+        failures.append(f"{mapping}: spheres per frame differ from the figures' contact counts")
+if worst > 1e-8:
+    failures.append(f"depths differ from frames.csv by {worst:.2g} (relative)")
+frames = len(next(iter(by_mapping.values()), []))
+if tf < frames:
+    failures.append(f"/tf: {tf} messages for {frames} frames")
+for f in failures:
+    print("FAIL:", f)
+if not failures:
+    print(f"ok: audit of {len(figures)} mappings, {frames} frames each, "
+          f"{sum(sum(v) for v in spheres.values())} contact markers, depths as frames.csv's")
+sys.exit(1 if failures else 0)
+'''
+
 
 def main() -> int:
     python, exe, log = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
@@ -86,7 +150,15 @@ def main() -> int:
         if r.returncode != 0:
             print(f"FAIL: egotwin replay --mcap: {r.stdout}{r.stderr}")
             return 1
-        return subprocess.call([python, "-c", READER, mcap, os.path.join(tmp, "out", "trajectory.csv")])
+        rc = subprocess.call([python, "-c", READER, mcap, os.path.join(tmp, "out", "trajectory.csv")])
+        audit_mcap = os.path.join(tmp, "audit.mcap")
+        r = subprocess.run([exe, "audit", log, "--out", os.path.join(tmp, "audit"), "--mcap", audit_mcap,
+                            "--mapping", "manus_dg5f_egopi,manus_dg5f_tesollo"], capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"FAIL: egotwin audit --mcap: {r.stdout}{r.stderr}")
+            return 1
+        rc |= subprocess.call([python, "-c", AUDIT_READER, audit_mcap, os.path.join(tmp, "audit", "frames.csv")])
+        return rc
 
 
 if __name__ == "__main__":

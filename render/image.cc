@@ -47,6 +47,14 @@ void write(const std::string& path, const cv::Mat& mat) {
 
 void writePng(const std::string& path, const Image& image) { write(path, toMat(image)); }
 
+std::string encodeJpeg(const Image& image, int quality) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".jpg", toMat(image), bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
+    throw std::runtime_error("cannot encode a " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                             " image as JPEG");
+  return std::string(bytes.begin(), bytes.end());
+}
+
 void writeDepthPng(const std::string& path, const DepthImage& depth) {
   cv::Mat mm(depth.height, depth.width, CV_16UC1);
   for (int v = 0; v < depth.height; ++v)

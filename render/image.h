@@ -48,6 +48,10 @@ cv::Mat toMat(const Image& image);
 cv::Mat toMat(const DepthImage& depth);
 cv::Mat toMat(const SegmentationImage& segmentation);
 
+// The colour image as JPEG bytes (quality 1-100), as cameras stream them;
+// throws std::runtime_error when OpenCV cannot encode it.
+std::string encodeJpeg(const Image& image, int quality = 90);
+
 // PNG writers; each throws std::runtime_error naming the path on failure.
 void writePng(const std::string& path, const Image& image);
 // 16-bit, millimetres (rounded, saturated at 65535); 0 stays "no depth".

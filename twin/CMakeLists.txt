@@ -23,6 +23,7 @@ add_library(egotwin_twin
   urdf_loader.cc
   urdf_writer.cc
   atomic_file.cc
+  base64.cc
   yaml_file.cc
 )
 target_include_directories(egotwin_twin PUBLIC ${PROJECT_SOURCE_DIR})

@@ -477,6 +477,8 @@ void addRenderCommand(CLI::App& app, Invocation& inv) {
                        "each frame's hand targets repaired to the nearest pose within the limits with no pair overlapping "
                        "(docs/repair.md) before the twin follows them");
   render_cmd->add_option("--out", render.replay.out, "output folder")->required();
+  render_cmd->add_option("--mcap", render.replay.mcap, "also write the run as an MCAP file Foxglove opens: the "
+                         "robot per frame and each rendered camera image as JPEG (docs/foxglove.md)");
   addModelOptions(render_cmd, render.replay.robot);
   render_cmd->callback([&inv] { inv.command = [&inv] { return runRender(inv.render); }; });
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "replay/log/calibration_poses.h"
 #include "retarget/operator_calibration.h"
 #include "twin/atomic_file.h"
+#include "twin/base64.h"
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
 #include "replay/pipeline/replay_engine.h"
@@ -20,6 +23,7 @@
 #include "replay/report/replay_report.h"
 #if EGOTWIN_HAVE_EGL
 #include "render/egl_context.h"
+#include "render/image.h"
 #include "replay/dataset/dataset_export.h"
 #include "replay/dataset/render_job.h"
 #endif
@@ -339,6 +343,26 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
   return report;
 }
 
+#if EGOTWIN_HAVE_EGL
+namespace {
+// foxglove.CompressedImage's JSON schema
+// (https://docs.foxglove.dev/docs/visualization/message-schemas/compressed-image):
+// the bytes base64 in JSON.
+nlohmann::json compressedImageSchema() {
+  const nlohmann::json text = {{"type", "string"}};
+  return {{"title", "foxglove.CompressedImage"},
+          {"type", "object"},
+          {"properties",
+           {{"timestamp",
+             {{"type", "object"},
+              {"properties", {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}}}}}}},
+            {"frame_id", text},
+            {"data", {{"type", "string"}, {"contentEncoding", "base64"}}},
+            {"format", text}}}};
+}
+}  // namespace
+#endif
+
 nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hooks) {
   checkOptions(a);
 #if EGOTWIN_HAVE_EGL
@@ -359,6 +383,31 @@ nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hook
   options.frame.human = a.human;
   options.frame.renderer.lod_ratio = a.lod;
   options.frame.cameras = splitCameras(a.cameras);
+  // With --mcap: the replay's robot every frame, and each rendered frame's
+  // colour image per camera as a foxglove.CompressedImage (JPEG) on
+  // /camera/<name>/image.
+  std::optional<ReplayMcap> mcap;
+  std::map<std::string, std::uint16_t> image_channels;
+  if (!a.replay.mcap.empty()) {
+    mcap.emplace(a.replay.mcap, p.model);
+    options.on_replayed = [&mcap](const ReplayFrame& f) { mcap->add(f); };
+    options.on_rendered = [&](const ReplayFrame& f, const std::vector<const twin::CameraDesc*>& cameras,
+                              const RenderedViews& views) {
+      for (std::size_t c = 0; c < cameras.size(); ++c) {
+        const std::string& name = cameras[c]->name;
+        if (!image_channels.count(name))
+          image_channels[name] = mcap->channel("/camera/" + name + "/image", "foxglove.CompressedImage",
+                                               compressedImageSchema());
+        const auto ns = static_cast<unsigned long long>(std::llround(std::max(0.0, f.t) * 1e9));
+        mcap->write(image_channels[name], f.t,
+                    nlohmann::json({{"timestamp", {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}},
+                                    {"frame_id", name},
+                                    {"format", "jpeg"},
+                                    {"data", twin::base64Encode(render::encodeJpeg(views.robot[c].color))}})
+                        .dump());
+      }
+    };
+  }
   Replay replay(p.model, p.maps, p.calibration, p.options);
   const Timeline timeline(p.log, a.replay.rate);
   const auto summary =
@@ -370,6 +419,10 @@ nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hook
       << summary["frames_per_s"].get<double>() << " frames/s)\n";
   out << "  wrote " << a.replay.out << "/: per camera <camera>_NNNNNN.png, _depth_ (mm), _seg_, "
       << "<camera>.mp4, <camera>.yaml" << (a.human ? ", and the human_ views" : "") << ", summary.json\n";
+  if (mcap) {
+    mcap->close();
+    out << "  wrote " << a.replay.mcap << " (docs/foxglove.md)\n";
+  }
   return summary;
 #else
   (void)a;

@@ -12,6 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "twin/base64.h"
+
 namespace egotwin::replay {
 
 namespace {
@@ -220,20 +222,8 @@ std::string arrowSchemaMessage(const ParquetSchema& schema,
 
 std::string arrowSchemaMetadata(const ParquetSchema& schema,
                                 const std::vector<std::pair<std::string, std::string>>& metadata) {
-  return base64Encode(arrowSchemaMessage(schema, metadata));
+  return twin::base64Encode(arrowSchemaMessage(schema, metadata));
 }
 
-std::string base64Encode(std::string_view bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
-    if (i + 1 < bytes.size()) v |= static_cast<std::uint8_t>(bytes[i + 1]) << 8;
-    if (i + 2 < bytes.size()) v |= static_cast<std::uint8_t>(bytes[i + 2]);
-    const std::size_t chars = std::min<std::size_t>(bytes.size() - i, 3) + 1;  // then '=' padding
-    for (std::size_t k = 0; k < 4; ++k) out.push_back(k < chars ? kAlphabet[(v >> (18 - 6 * k)) & 0x3F] : '=');
-  }
-  return out;
-}
 
 }  // namespace egotwin::replay

@@ -37,6 +37,5 @@ std::string arrowSchemaMessage(const ParquetSchema& schema,
 std::string arrowSchemaMetadata(const ParquetSchema& schema,
                                 const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
-std::string base64Encode(std::string_view bytes);
 
 }  // namespace egotwin::replay

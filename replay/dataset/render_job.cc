@@ -355,9 +355,11 @@ nlohmann::json runRenderJob(std::shared_ptr<const twin::RobotModel> model, Repla
   std::size_t done = 0;
   const auto start = std::chrono::steady_clock::now();
   replay.run(timeline, [&](const ReplayFrame& f) {
+    if (options.on_replayed) options.on_replayed(f);
     if (f.index % static_cast<std::size_t>(options.every) != 0) return;
     timeline.frame(f.index, input);
     frames.render(f, input, views);
+    if (options.on_rendered) options.on_rendered(f, cameras, views);
     for (std::size_t c = 0; c < cameras.size(); ++c) {
       const std::string& name = cameras[c]->name;
       const render::RenderedFrame& r = views.robot[c];

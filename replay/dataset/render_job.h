@@ -95,6 +95,11 @@ struct RenderJobOptions {
   bool video = true;       // an MP4 per camera (and per embodiment)
   VideoCodecChoice video_codec = VideoCodecChoice::kAuto;  // replay/dataset/video_writer.h
   bool images = true;      // PNGs per frame
+  // Every replayed frame, rendered or not (the MCAP output's robot).
+  std::function<void(const ReplayFrame&)> on_replayed;
+  // Every rendered frame's views, per camera in FrameRenderer::cameras() order.
+  std::function<void(const ReplayFrame&, const std::vector<const twin::CameraDesc*>&, const RenderedViews&)>
+      on_rendered;
 };
 
 // Replays the timeline (the replay's model is `model`), renders every options.every-th frame and writes

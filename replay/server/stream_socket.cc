@@ -7,6 +7,7 @@
 
 #include "replay/log/assets.h"
 #include "replay/server/server_impl.h"
+#include "twin/base64.h"
 #if EGOTWIN_HAVE_EGL
 #include <opencv2/imgcodecs.hpp>
 
@@ -163,28 +164,6 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
   }
 }
 
-#if EGOTWIN_HAVE_EGL
-namespace {
-
-// The JPEG frames' text form (only frames use it, and only with EGL).
-std::string base64(const std::vector<unsigned char>& bytes) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const unsigned v = (bytes[i] << 16) | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) |
-                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += k[(v >> 18) & 63];
-    out += k[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? k[v & 63] : '=';
-  }
-  return out;
-}
-
-}  // namespace
-#endif
-
 // The targets drawn from the robot's cameras (no scene, skeletons on), each
 // as {"type": "frame", "t", "camera", "width", "height", "jpeg": base64}.
 // The renderer and its EGL context live on the stream's own thread, made at
@@ -227,7 +206,7 @@ void Server::Impl::sendFrames(StreamConnection& s, const StreamTargets& t) {
                    {"camera", f.renderer->cameras()[c]->name},
                    {"width", views.robot[c].color.width},
                    {"height", views.robot[c].color.height},
-                   {"jpeg", base64(jpeg)}});
+                   {"jpeg", twin::base64Encode(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size()))}});
     }
   } catch (const std::exception& e) {
     f.failed = e.what();

@@ -18,6 +18,7 @@
 #include "replay/dataset/parquet_writer.h"
 #include "tests/support/readers_python.h"
 #include "tests/support/temp_dir.h"
+#include "twin/base64.h"
 
 using nlohmann::json;
 
@@ -188,9 +189,9 @@ TEST(ParquetReadBack, ArrowSchemaEntryIsTheSchemaDatasetsBuilds) {
                       out),
             0)
       << out;
-  EXPECT_EQ(base64Encode("ab"), "YWI=");
-  EXPECT_EQ(base64Encode("abc"), "YWJj");
-  EXPECT_EQ(base64Encode("a"), "YQ==");
+  EXPECT_EQ(twin::base64Encode("ab"), "YWI=");
+  EXPECT_EQ(twin::base64Encode("abc"), "YWJj");
+  EXPECT_EQ(twin::base64Encode("a"), "YQ==");
 }
 
 TEST(ParquetReadBack, ArrowSchemaKeyIsTheWritersOwn) {

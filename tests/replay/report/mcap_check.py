@@ -13,9 +13,12 @@ equal to trajectory.csv's achieved values (1e-8: its 9 digits). Then audits LOG 
 mapping a foxglove.SceneUpdate and an egotwin.AuditFigures message per
 audited frame, the figures equal to frames.csv's (deepest penetration to
 its 9 digits), a red sphere per overlapping pair, the robot on /tf for
-every frame. Exits 77
+every frame. Then renders LOG's first second with --mcap (where this
+egotwin renders): one foxglove.CompressedImage JPEG per rendered frame per
+camera, beside the robot's messages. Exits 77
 (ctest: skipped), saying why, where the venv lacks mcap.
 """
+import json
 import os
 import subprocess
 import sys
@@ -134,6 +137,33 @@ if not failures:
 sys.exit(1 if failures else 0)
 '''
 
+RENDER_READER = r'''
+import base64, json, sys
+from mcap.reader import make_reader
+path, rendered = sys.argv[1], int(sys.argv[2])
+images, tf, failures = {}, 0, []
+with open(path, "rb") as f:
+    for schema, channel, message in make_reader(f).iter_messages():
+        if channel.topic == "/tf":
+            tf += 1
+        if schema.name != "foxglove.CompressedImage":
+            continue
+        data = json.loads(message.data)
+        jpeg = base64.b64decode(data["data"])
+        if data["format"] != "jpeg" or jpeg[:2] != b"\xff\xd8" or jpeg[-2:] != b"\xff\xd9":
+            failures.append(f"{channel.topic}: not a whole JPEG")
+        images[channel.topic] = images.get(channel.topic, 0) + 1
+if len(images) < 3 or any(n != rendered for n in images.values()):
+    failures.append(f"images per camera {images}, {rendered} frames rendered")
+if tf < rendered:
+    failures.append(f"/tf: {tf} messages")
+for f in failures:
+    print("FAIL:", f)
+if not failures:
+    print(f"ok: render: {rendered} JPEGs on each of {sorted(images)}, {tf} robot frames")
+sys.exit(1 if failures else 0)
+'''
+
 
 def main() -> int:
     python, exe, log = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
@@ -158,6 +188,18 @@ def main() -> int:
             print(f"FAIL: egotwin audit --mcap: {r.stdout}{r.stderr}")
             return 1
         rc |= subprocess.call([python, "-c", AUDIT_READER, audit_mcap, os.path.join(tmp, "audit", "frames.csv")])
+        render_mcap = os.path.join(tmp, "render.mcap")
+        r = subprocess.run([exe, "render", log, "--out", os.path.join(tmp, "render"), "--duration", "1",
+                            "--every", "10", "--no-video", "--no-images", "--mcap", render_mcap],
+                           capture_output=True, text=True)
+        if r.returncode != 0 and ("without EGL" in r.stderr or "needs EGL" in r.stderr):
+            print("render: skipped (" + r.stderr.strip().splitlines()[-1] + ")")
+        elif r.returncode != 0:
+            print(f"FAIL: egotwin render --mcap: {r.stdout}{r.stderr}")
+            return 1
+        else:
+            rendered = json.load(open(os.path.join(tmp, "render", "summary.json")))["frames"]
+            rc |= subprocess.call([python, "-c", RENDER_READER, render_mcap, str(rendered)])
         return rc
 
 

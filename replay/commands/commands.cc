@@ -14,11 +14,11 @@
 #include "replay/log/calibration_poses.h"
 #include "retarget/operator_calibration.h"
 #include "twin/atomic_file.h"
-#include "twin/base64.h"
 #include "replay/report/audit_report.h"
 #include "replay/log/log_input.h"
 #include "replay/pipeline/replay_engine.h"
 #include "replay/report/audit_mcap.h"
+#include "replay/report/foxglove_messages.h"
 #include "replay/report/replay_mcap.h"
 #include "replay/report/replay_report.h"
 #if EGOTWIN_HAVE_EGL
@@ -343,25 +343,6 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
   return report;
 }
 
-#if EGOTWIN_HAVE_EGL
-namespace {
-// foxglove.CompressedImage's JSON schema
-// (https://docs.foxglove.dev/docs/visualization/message-schemas/compressed-image):
-// the bytes base64 in JSON.
-nlohmann::json compressedImageSchema() {
-  const nlohmann::json text = {{"type", "string"}};
-  return {{"title", "foxglove.CompressedImage"},
-          {"type", "object"},
-          {"properties",
-           {{"timestamp",
-             {{"type", "object"},
-              {"properties", {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}}}}}}},
-            {"frame_id", text},
-            {"data", {{"type", "string"}, {"contentEncoding", "base64"}}},
-            {"format", text}}}};
-}
-}  // namespace
-#endif
 
 nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hooks) {
   checkOptions(a);
@@ -397,14 +378,10 @@ nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hook
         const std::string& name = cameras[c]->name;
         if (!image_channels.count(name))
           image_channels[name] = mcap->channel("/camera/" + name + "/image", "foxglove.CompressedImage",
-                                               compressedImageSchema());
-        const auto ns = static_cast<unsigned long long>(std::llround(std::max(0.0, f.t) * 1e9));
+                                               foxglove::compressedImageSchema());
         mcap->write(image_channels[name], f.t,
-                    nlohmann::json({{"timestamp", {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}},
-                                    {"frame_id", name},
-                                    {"format", "jpeg"},
-                                    {"data", twin::base64Encode(render::encodeJpeg(views.robot[c].color))}})
-                        .dump());
+                    foxglove::compressedImage(name, render::encodeJpeg(views.robot[c].color),
+                                              foxglove::nanoseconds(f.t)));
       }
     };
   }

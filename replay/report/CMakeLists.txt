@@ -7,6 +7,7 @@ add_library(egotwin_report
   mcap_writer.cc
   replay_mcap.cc
   audit_mcap.cc
+  foxglove_messages.cc
   replay_report.cc
 )
 target_link_libraries(egotwin_report PUBLIC egotwin_pipeline)

@@ -147,6 +147,11 @@ set_tests_properties(ServerUnderAbuse PROPERTIES TIMEOUT 300)
 add_test(NAME ServerRecoversFromFaults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/faults_check.py
   $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS}/logs/synthetic_boxing.jsonl)
 set_tests_properties(ServerRecoversFromFaults PROPERTIES TIMEOUT 900)
+# Foxglove's live protocol as a client written to its published spec sees it
+# (Debian's python3-websockets, as the stream tests use).
+add_test(NAME FoxgloveLiveProtocol COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay/server/foxglove_check.py
+  $<TARGET_FILE:egotwin> ${EGOTWIN_SOURCE_ASSETS})
+set_tests_properties(FoxgloveLiveProtocol PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The HTTP API fuzzed from its own OpenAPI description (schemathesis, in the
 # venv scripts/python-envs.sh makes; skips, saying why, without it).
 set(EGOTWIN_SCHEMATHESIS "${PROJECT_BINARY_DIR}/venvs/api-tests/bin/schemathesis" CACHE FILEPATH

@@ -3,7 +3,7 @@
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json EGOTWIN_OPENAPI_JSON)
 configure_file(openapi.cc.in ${CMAKE_CURRENT_BINARY_DIR}/openapi.cc @ONLY)
-add_library(egotwin_server front_door.cc http_parse.cc http_routes.cc jobs.cc ray_backend.cc server.cc stream_session.cc
+add_library(egotwin_server foxglove_live.cc front_door.cc http_parse.cc http_routes.cc jobs.cc ray_backend.cc server.cc stream_session.cc
                            stream_socket.cc
                            ${CMAKE_CURRENT_BINARY_DIR}/openapi.cc)
 target_link_libraries(egotwin_server PUBLIC egotwin_commands)

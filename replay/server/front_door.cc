@@ -350,7 +350,8 @@ void FrontDoor::Impl::dispatch(Conn& c, const RequestHead& h) {
   }
   const std::size_t head_len = c.from_client.find("\r\n\r\n") + 4;
   const std::string* upgrade = h.find("upgrade");
-  if (h.path == options.stream_path && upgrade && lower(*upgrade) == "websocket") {
+  const bool stream_path = h.path == options.stream_path || h.path == options.foxglove_path;
+  if (stream_path && upgrade && lower(*upgrade) == "websocket") {
     if (static_cast<int>(counters.open_streams) >= options.max_streams) {
       ++counters.refused_streams;
       return answer(c, 503, {{"error", "stream cap reached: " + std::to_string(options.max_streams) +

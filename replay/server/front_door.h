@@ -38,6 +38,9 @@ struct FrontDoorOptions {
   std::size_t max_body_bytes = 1 << 20;   // larger bodies get 413
   int max_streams = 100;                  // open stream upgrades; beyond: 503
   std::string stream_path = "/v1/stream";
+  // Foxglove's live WebSocket (replay/server/foxglove_live.h): upgrades
+  // here are streams too, under the same cap.
+  std::string foxglove_path = "/";
   // Whether the server can take work, and why not: GET /readyz (200 or 503).
   std::function<bool(std::string& why)> ready;
 };

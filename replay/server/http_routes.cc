@@ -229,16 +229,22 @@ HttpResponse Server::Impl::getArtifact(const HttpRequest& r) {
   return out;
 }
 
-bool Server::Impl::authorized(const mg_connection* conn) const {
+bool Server::Impl::authorized(const mg_connection* conn, bool query_token) const {
   if (options.token.empty()) return true;
-  const char* h = mg_get_header(conn, "Authorization");
-  if (!h) return false;
-  const std::string expected = "Bearer " + options.token;
   // Compared in constant time: the token is the only secret here.
-  const std::size_t n = std::strlen(h);
-  unsigned char diff = n != expected.size();
-  for (std::size_t i = 0; i < expected.size(); ++i) diff |= (i < n ? h[i] : 0) ^ expected[i];
-  return diff == 0;
+  auto same = [](const char* given, const std::string& expected) {
+    const std::size_t n = std::strlen(given);
+    unsigned char diff = n != expected.size();
+    for (std::size_t i = 0; i < expected.size(); ++i) diff |= (i < n ? given[i] : 0) ^ expected[i];
+    return diff == 0;
+  };
+  if (const char* h = mg_get_header(conn, "Authorization"); h && same(h, "Bearer " + options.token)) return true;
+  if (!query_token) return false;
+  const mg_request_info* info = mg_get_request_info(conn);
+  if (!info || !info->query_string) return false;
+  char token[512];
+  const int n = mg_get_var(info->query_string, std::strlen(info->query_string), "token", token, sizeof token);
+  return n >= 0 && same(token, options.token);
 }
 
 void Server::Impl::send(mg_connection* conn, const HttpResponse& r) {

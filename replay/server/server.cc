@@ -26,6 +26,7 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   const char* config[] = {"listening_ports", "127.0.0.1:0", "num_threads", threads.c_str(),
                           "enable_directory_listing", "no", "request_timeout_ms", "30000",
                           "websocket_timeout_ms", "3600000", "tcp_nodelay", "1", nullptr};
+  im.foxglove = std::make_unique<FoxgloveLive>();
   mg_callbacks callbacks{};
   im.ctx = mg_start(&callbacks, &im, config);
   if (!im.ctx) {
@@ -34,6 +35,11 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   }
   mg_set_request_handler(im.ctx, "/", onHttp, &im);
   mg_set_websocket_handler(im.ctx, "/v1/stream", onWsConnect, onWsReady, onWsData, onWsClose, &im);
+  // Foxglove connects to ws://host:port/ offering its subprotocol.
+  static const char* foxglove_protocols[] = {kFoxgloveSubprotocol};
+  static mg_websocket_subprotocols foxglove{1, foxglove_protocols};
+  mg_set_websocket_handler_with_subprotocols(im.ctx, "/$", &foxglove, onFoxgloveConnect, onFoxgloveReady,
+                                             onFoxgloveData, onFoxgloveClose, &im);
   mg_server_port ports[4];
   const int n = mg_get_server_ports(im.ctx, 4, ports);
   FrontDoorOptions door;

@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "replay/server/foxglove_live.h"
 #include "replay/server/front_door.h"
 #include "replay/server/jobs.h"
 #include "replay/server/server.h"
@@ -61,6 +62,7 @@ struct StreamConnection {
   int frame_every = 0;
   std::vector<std::string> frame_cameras;
   int jpeg_quality = 80;
+  int foxglove_stream = 0;  // its number on the Foxglove connection (foxglove_live.h); 0: not yet open
   std::thread worker;
 };
 
@@ -69,6 +71,7 @@ struct Server::Impl {
   std::unique_ptr<JobRunner> jobs;
   mg_context* ctx = nullptr;
   std::unique_ptr<FrontDoor> front;
+  std::unique_ptr<FoxgloveLive> foxglove;
   int port = 0;
   std::mutex rigs_mutex;
   std::map<std::string, std::shared_ptr<const StreamRig>> rigs;  // by robot + "|" + mapping
@@ -96,7 +99,9 @@ struct Server::Impl {
   HttpResponse cancelJob(const HttpRequest&);
   HttpResponse getArtifact(const HttpRequest&);
 
-  bool authorized(const mg_connection* conn) const;
+  // The bearer token in the Authorization header; for Foxglove, whose
+  // browser client sends no headers, also `?token=` in the URL.
+  bool authorized(const mg_connection* conn, bool query_token = false) const;
   // /readyz: job workers there and the state folder writable.
   bool ready(std::string& why) const;
   int handleHttp(mg_connection* conn);
@@ -116,5 +121,9 @@ int onWsConnect(const mg_connection* conn, void* data);
 void onWsReady(mg_connection* conn, void* data);
 int onWsData(mg_connection* conn, int bits, char* data, size_t len, void* cb);
 void onWsClose(const mg_connection* conn, void* data);
+int onFoxgloveConnect(const mg_connection* conn, void* data);
+void onFoxgloveReady(mg_connection* conn, void* data);
+int onFoxgloveData(mg_connection* conn, int bits, char* data, size_t len, void* cb);
+void onFoxgloveClose(const mg_connection* conn, void* data);
 
 }  // namespace egotwin::replay

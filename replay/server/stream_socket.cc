@@ -9,7 +9,7 @@
 #include "replay/server/server_impl.h"
 #include "twin/base64.h"
 #if EGOTWIN_HAVE_EGL
-#include <opencv2/imgcodecs.hpp>
+#include "render/image.h"
 
 #include "render/egl_context.h"
 #include "replay/dataset/render_job.h"
@@ -142,6 +142,10 @@ void Server::Impl::streamMessage(StreamConnection& s, const std::string& text) {
         s.frame_cameras = frame_cameras;
         s.jpeg_quality = quality;
       }
+      {
+        std::lock_guard<std::mutex> lock(s.m);
+        s.foxglove_stream = foxglove->addStream(session->rig().model);
+      }
       sendText(s, {{"type", "opened"},
                    {"robot", session->rig().model->name},
                    {"mapping", session->rig().mapping},
@@ -197,16 +201,16 @@ void Server::Impl::sendFrames(StreamConnection& s, const StreamTargets& t) {
     TimelineFrame input;
     RenderedViews views;
     f.renderer->render(frame, input, views);
-    const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, s.jpeg_quality};
     for (std::size_t c = 0; c < views.robot.size(); ++c) {
-      std::vector<unsigned char> jpeg;
-      cv::imencode(".jpg", render::toMat(views.robot[c].color), jpeg, params);
+      const std::string jpeg = render::encodeJpeg(views.robot[c].color, s.jpeg_quality);
+      const std::string& camera = f.renderer->cameras()[c]->name;
       sendText(s, {{"type", "frame"},
                    {"t", t.t},
-                   {"camera", f.renderer->cameras()[c]->name},
+                   {"camera", camera},
                    {"width", views.robot[c].color.width},
                    {"height", views.robot[c].color.height},
-                   {"jpeg", twin::base64Encode(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size()))}});
+                   {"jpeg", twin::base64Encode(jpeg)}});
+      foxglove->publishImage(s.foxglove_stream, camera, jpeg);
     }
   } catch (const std::exception& e) {
     f.failed = e.what();
@@ -292,6 +296,7 @@ void Server::Impl::streamLoop(StreamConnection& s) {
     const double latency = std::chrono::duration<double>(Clock::now() - received).count();
     out["latency_ms"] = latency * 1000;
     sendText(s, out);
+    foxglove->publish(s.foxglove_stream, t.q, t.collisions);
     if (s.frame_every > 0 && s.answered % static_cast<std::size_t>(s.frame_every) == 0) sendFrames(s, t);
     samples_answered += 1;
     samples_dropped += dropped;
@@ -342,8 +347,39 @@ void onWsClose(const mg_connection* conn, void* data) {
   }
   s->cv.notify_all();
   if (s->worker.joinable()) s->worker.join();
+  if (s->foxglove_stream) impl->foxglove->removeStream(s->foxglove_stream);
   --impl->streams_open;
   delete s;
+}
+
+int onFoxgloveConnect(const mg_connection* conn, void* data) {
+  auto* impl = static_cast<Server::Impl*>(data);
+  const mg_request_info* info = mg_get_request_info(conn);
+  // Only Foxglove's subprotocol is spoken here.
+  const bool foxglove = info && info->acceptedWebSocketSubprotocol &&
+                        std::string(info->acceptedWebSocketSubprotocol) == kFoxgloveSubprotocol;
+  return foxglove && impl->authorized(conn, true) ? 0 : 1;
+}
+
+void onFoxgloveReady(mg_connection* conn, void* data) {
+  auto* impl = static_cast<Server::Impl*>(data);
+  ++impl->streams_open;
+  impl->foxglove->connected(conn);
+}
+
+int onFoxgloveData(mg_connection* conn, int bits, char* data, size_t len, void* cb) {
+  auto* impl = static_cast<Server::Impl*>(cb);
+  const int opcode = bits & 0xf;
+  if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
+  if (opcode == MG_WEBSOCKET_OPCODE_TEXT && len <= impl->options.max_body_bytes)
+    impl->foxglove->received(conn, std::string_view(data, len));
+  return 1;  // binary client messages (client publishing) are not taken, and ignored
+}
+
+void onFoxgloveClose(const mg_connection* conn, void* data) {
+  auto* impl = static_cast<Server::Impl*>(data);
+  impl->foxglove->disconnected(conn);
+  --impl->streams_open;
 }
 
 }  // namespace egotwin::replay

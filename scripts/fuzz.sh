@@ -65,7 +65,7 @@ for t in "${targets[@]}"; do
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
-    "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout="$timeout" \
+    "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout="$timeout" -report_slow_units="$timeout" \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build_dir/findings/$t-" "$grown" "$seeds" > "$log" 2>&1
   rc=$?
   set -e

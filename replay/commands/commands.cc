@@ -250,6 +250,7 @@ nlohmann::json runReplayCommand(const ReplayCommand& a, const CommandHooks& hook
   replay.run(timeline, [&](const ReplayFrame& f) {
     report.add(f);
     if (mcap) mcap->add(f);
+    if (hooks.frame) hooks.frame(model, f, nullptr);
     if (on_frame) on_frame(f);
     step(hooks, "replay", f.index + 1, timeline.frameCount());
   });
@@ -317,10 +318,12 @@ nlohmann::json runAuditCommand(const AuditCommand& a, const CommandHooks& hooks)
   std::size_t done = 0;
   options.on_frame = [&] { step(hooks, "audit", ++done, total); };
   std::optional<AuditMcap> mcap;
-  if (!a.mcap.empty()) {
-    mcap.emplace(a.mcap, model);
-    options.on_audited = [&mcap](const AuditedFrame& f) { mcap->add(f); };
-  }
+  if (!a.mcap.empty()) mcap.emplace(a.mcap, model);
+  if (mcap || hooks.frame)
+    options.on_audited = [&](const AuditedFrame& f) {
+      if (mcap) mcap->add(f);
+      if (hooks.frame && f.mapping_index == 0) hooks.frame(model, f.frame, &f.contacts);
+    };
   const auto report = auditLog(timeline, model, mappings, calibration, assets + "/maps", a.out,
                                fs::path(a.log.log).filename().string(), options);
   std::ostream& out = textOut(hooks);
@@ -369,9 +372,13 @@ nlohmann::json runRenderCommand(const RenderCommand& a, const CommandHooks& hook
   // /camera/<name>/image.
   std::optional<ReplayMcap> mcap;
   std::map<std::string, std::uint16_t> image_channels;
+  if (!a.replay.mcap.empty() || hooks.frame)
+    options.on_replayed = [&](const ReplayFrame& f) {
+      if (mcap) mcap->add(f);
+      if (hooks.frame) hooks.frame(p.model, f, nullptr);
+    };
   if (!a.replay.mcap.empty()) {
     mcap.emplace(a.replay.mcap, p.model);
-    options.on_replayed = [&mcap](const ReplayFrame& f) { mcap->add(f); };
     options.on_rendered = [&](const ReplayFrame& f, const std::vector<const twin::CameraDesc*>& cameras,
                               const RenderedViews& views) {
       for (std::size_t c = 0; c < cameras.size(); ++c) {

@@ -35,6 +35,12 @@ struct CommandHooks {
   std::function<void(const std::string& what, std::size_t done, std::size_t total)> progress;
   // Polled as often as progress; true makes the command throw CommandCancelled.
   std::function<bool()> cancelled;
+  // Each replayed (or, in an audit, audited) frame on the robot, with the
+  // pairs found overlapping where the command checks them (the audit):
+  // a live view of the work, the server's Foxglove connection.
+  std::function<void(const std::shared_ptr<const twin::RobotModel>& model, const ReplayFrame& frame,
+                     const std::vector<twin::LinkPairDistance>* contacts)>
+      frame;
 };
 
 // Thrown from inside a command whose hooks.cancelled said so.

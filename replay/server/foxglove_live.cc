@@ -210,7 +210,9 @@ std::vector<std::pair<std::shared_ptr<FoxgloveLive::Client>, std::uint32_t>> Fox
   return out;
 }
 
-int FoxgloveLive::addStream(std::shared_ptr<const twin::RobotModel> model) {
+int FoxgloveLive::addStream(std::shared_ptr<const twin::RobotModel> model) { return addSource(std::move(model), ""); }
+
+int FoxgloveLive::addSource(std::shared_ptr<const twin::RobotModel> model, const std::string& topic_prefix) {
   std::lock_guard<std::mutex> lock(m_);
   const int n = next_stream_++;
   Stream& s = streams_[n];
@@ -218,7 +220,8 @@ int FoxgloveLive::addStream(std::shared_ptr<const twin::RobotModel> model) {
   s.data = std::make_unique<twin::KinematicsData>(*model);
   s.names = fg::jointNames(*model);
   s.description = fg::robotDescription(*model);
-  const std::string prefix = "/streams/" + std::to_string(n);
+  const std::string prefix = topic_prefix.empty() ? "/streams/" + std::to_string(n) : topic_prefix;
+  s.prefix = prefix;
   std::map<std::uint32_t, Channel> batch;
   s.description_channel =
       addChannel(n, prefix + "/robot_description", "std_msgs/String", fg::stringSchema().dump(), batch);
@@ -264,7 +267,7 @@ void FoxgloveLive::publishImage(int stream, const std::string& camera, const std
   if (ch == s.images.end()) {
     std::map<std::uint32_t, Channel> batch;
     ch = s.images
-             .emplace(camera, addChannel(stream, "/streams/" + std::to_string(stream) + "/camera/" + camera + "/image",
+             .emplace(camera, addChannel(stream, s.prefix + "/camera/" + camera + "/image",
                                          "foxglove.CompressedImage", fg::compressedImageSchema().dump(), batch))
              .first;
     advertiseToAll(batch);

@@ -8,6 +8,8 @@
 //   /streams/<n>/joint_targets      sensor_msgs/JointState
 //   /streams/<n>/contacts           foxglove.SceneUpdate, its overlapping pairs
 //   /streams/<n>/camera/<c>/image   foxglove.CompressedImage, where the stream renders frames
+// and each running replay, audit or render job the same under /jobs/<id>/
+// (its achieved q, the audit's contacts; at most 30 frames a second),
 // JSON-encoded with JSON schemas (replay/report/foxglove_messages.h), and
 // unadvertised when it closes. Messages carry the server's wall-clock time.
 //
@@ -61,7 +63,9 @@ class FoxgloveLive {
 
   // A teleop stream: returns its number n (its topics' /streams/<n>/).
   int addStream(std::shared_ptr<const twin::RobotModel> model);
-  // Its answer to a sample: the targets q (rad, nq) and the pairs found overlapping.
+  // Any other source of robot frames (a running job), its topics under `prefix`.
+  int addSource(std::shared_ptr<const twin::RobotModel> model, const std::string& prefix);
+  // Its answer to a sample (or a job's frame): q (rad, nq) and the pairs found overlapping.
   void publish(int stream, const Eigen::VectorXd& q, const std::vector<twin::LinkPairDistance>& contacts);
   // A rendered frame of one of its cameras, JPEG bytes.
   void publishImage(int stream, const std::string& camera, const std::string& jpeg);
@@ -80,7 +84,7 @@ class FoxgloveLive {
   struct Stream {
     std::shared_ptr<const twin::RobotModel> model;
     std::unique_ptr<twin::KinematicsData> data;
-    std::string names, description;
+    std::string prefix, names, description;  // prefix: its topics' ("/streams/<n>", "/jobs/<id>")
     std::uint32_t description_channel = 0, tf = 0, targets = 0, contacts = 0;
     std::map<std::string, std::uint32_t> images;  // by camera
   };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -532,6 +533,20 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
     job->progress = total ? std::min(1.0, static_cast<double>(done) / total) : 0;
   };
   hooks.cancelled = [&] { return job->cancel.load(); };
+  // The live view: the job's robot as a Foxglove source while it runs,
+  // a frame every 1/30 s of wall-clock time at most (a job replays far faster
+  // than real time).
+  int live = 0;
+  auto last_shown = std::chrono::steady_clock::time_point{};
+  if (options_.foxglove)
+    hooks.frame = [&](const std::shared_ptr<const twin::RobotModel>& model, const ReplayFrame& f,
+                      const std::vector<twin::LinkPairDistance>* contacts) {
+      const auto now = std::chrono::steady_clock::now();
+      if (live && now - last_shown < std::chrono::milliseconds(33)) return;
+      last_shown = now;
+      if (!live) live = options_.foxglove->addSource(model, "/jobs/" + job->id);
+      options_.foxglove->publish(live, f.q_achieved, contacts ? *contacts : std::vector<twin::LinkPairDistance>{});
+    };
   std::string state = "done", error;
   nlohmann::json summary;
   try {
@@ -544,6 +559,7 @@ void JobRunner::runJob(const std::shared_ptr<Job>& job) {
     state = "failed";
     error = e.what();
   }
+  if (live) options_.foxglove->removeStream(live);
   // A job that did not finish leaves no partial files (a full disk gets its
   // space back): only its log.
   if (state != "done") {

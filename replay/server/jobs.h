@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "replay/server/foxglove_live.h"
 #include "replay/server/ray_backend.h"
 
 namespace egotwin::replay {
@@ -48,6 +49,9 @@ struct JobRunnerOptions {
   int workers = 1;        // threads running jobs; 0: jobs stay queued
   // Set: export jobs run on this Ray cluster (ray_backend.h), the others here.
   std::optional<RayBackend> ray;
+  // Set: each running replay, audit and render job is shown there, as
+  // /jobs/<id>/... at most 30 frames a second (foxglove_live.h).
+  FoxgloveLive* foxglove = nullptr;
 };
 
 // What a runner found of an earlier run in its state folder.

@@ -17,6 +17,8 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   jo.data_root = im.options.data_root;
   jo.workers = im.options.workers;
   jo.ray = im.options.ray;
+  im.foxglove = std::make_unique<FoxgloveLive>();
+  jo.foxglove = im.foxglove.get();
   im.jobs = std::make_unique<JobRunner>(jo);
   // CivetWeb on loopback, reached only through the front door: whole
   // requests only, so its threads never wait on a slow client; one thread
@@ -26,7 +28,6 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   const char* config[] = {"listening_ports", "127.0.0.1:0", "num_threads", threads.c_str(),
                           "enable_directory_listing", "no", "request_timeout_ms", "30000",
                           "websocket_timeout_ms", "3600000", "tcp_nodelay", "1", nullptr};
-  im.foxglove = std::make_unique<FoxgloveLive>();
   mg_callbacks callbacks{};
   im.ctx = mg_start(&callbacks, &im, config);
   if (!im.ctx) {

@@ -68,10 +68,11 @@ struct StreamConnection {
 
 struct Server::Impl {
   ServerOptions options;
+  // Declared before the jobs, so that it outlives them (a running job shows there).
+  std::unique_ptr<FoxgloveLive> foxglove;
   std::unique_ptr<JobRunner> jobs;
   mg_context* ctx = nullptr;
   std::unique_ptr<FrontDoor> front;
-  std::unique_ptr<FoxgloveLive> foxglove;
   int port = 0;
   std::mutex rigs_mutex;
   std::map<std::string, std::shared_ptr<const StreamRig>> rigs;  // by robot + "|" + mapping

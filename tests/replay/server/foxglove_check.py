@@ -14,7 +14,10 @@ Starts the server with a token, then
     FrameTransforms, a JointState and a SceneUpdate per answered sample,
     each a Message Data frame (opcode 1, its subscription id, a wall-clock
     time); the joint positions equal the stream's own answers;
-  - closes the stream: the channels are unadvertised.
+  - closes the stream: the channels are unadvertised;
+  - submits a replay job: while it runs its robot is advertised under
+    /jobs/<id>/, a subscription to its transforms receives them, and its
+    channels go when the job is done.
 Exits 77 (ctest: skipped), saying why, without the websockets package.
 """
 import asyncio
@@ -152,6 +155,39 @@ async def run(port, token, failures):
             failures.append(f"unadvertised {gone}, advertised {set(subs.values())}")
         print(f"foxglove: {len(answers)} answers; received "
               + ", ".join(f"{t.split('/')[-1]} {len(v)}" for t, v in got.items()))
+        # A running job shows too.
+        body = json.dumps({"kind": "replay", "log": "logs/synthetic_boxing.jsonl"}).encode()
+        reader, writer = await asyncio.open_connection("127.0.0.1", port)
+        writer.write(b"POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + token.encode() +
+                     b"\r\nContent-Type: application/json\r\nContent-Length: " + str(len(body)).encode() +
+                     b"\r\n\r\n" + body)
+        await writer.drain()
+        answer = (await asyncio.wait_for(reader.read(), 10)).decode()
+        writer.close()
+        job = re.search(r'"id":\s*"([^"]+)"', answer)
+        if " 201 " not in answer.split("\r\n")[0] or not job:
+            failures.append(f"job submission: {answer[:200]}")
+            return
+        job_tf, frames, job_gone = None, 0, False
+        deadline = time.time() + 120
+        while time.time() < deadline and not job_gone:
+            msg = await asyncio.wait_for(fox.recv(), 120)
+            if isinstance(msg, str):
+                m = json.loads(msg)
+                if m.get("op") == "advertise":
+                    for c in m["channels"]:
+                        if c["topic"] == f"/jobs/{job.group(1)}/tf":
+                            job_tf = c["id"]
+                            await fox.send(json.dumps({"op": "subscribe",
+                                                       "subscriptions": [{"id": 99, "channelId": job_tf}]}))
+                elif m.get("op") == "unadvertise" and job_tf in m["channelIds"]:
+                    job_gone = True
+            elif struct.unpack_from("<BI", msg) == (1, 99):
+                frames += len(json.loads(msg[13:])["transforms"]) > 10
+        if job_tf is None or frames < 1 or not job_gone:
+            failures.append(f"job {job.group(1)}: tf channel {job_tf}, {frames} frames received, "
+                            f"unadvertised {job_gone}")
+        print(f"foxglove: job {job.group(1)}: {frames} frames of its robot while it ran")
 
 
 def main():
@@ -162,7 +198,7 @@ def main():
         token_file = os.path.join(tmp, "token")
         open(token_file, "w").write(token + "\n")
         server = subprocess.Popen([egotwin, "serve", "--listen", "127.0.0.1:0", "--data-root", data_root,
-                                   "--state-dir", os.path.join(tmp, "state"), "--workers", "0",
+                                   "--state-dir", os.path.join(tmp, "state"), "--workers", "1",
                                    "--token-file", token_file],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:

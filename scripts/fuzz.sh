@@ -61,20 +61,34 @@ for t in "${targets[@]}"; do
   rm -f "$build_dir/findings/$t-"*  # this run's findings only
   start=$SECONDS
   # ASan's leak checker stays on; a finding stops the run (its input is kept).
+  # fuzz_egodex runs in libFuzzer's fork mode, going on past the inputs that
+  # hang HDF5 1.10.8 (the product bounds them: replay/log/isolated_read.h);
+  # those are counted as hangs, apart from the findings.
+  extra=()
+  if [[ $t == fuzz_egodex ]]; then extra=(-fork=1 -ignore_timeouts=1); fi
   set +e
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
     "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout="$timeout" -report_slow_units="$timeout" \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build_dir/findings/$t-" "$grown" "$seeds" > "$log" 2>&1
+    -rss_limit_mb=2048 -print_final_stats=1 "${extra[@]}" -artifact_prefix="$build_dir/findings/$t-" "$grown" "$seeds" > "$log" 2>&1
   rc=$?
   set -e
-  execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)"
-  found="$(ls "$build_dir/findings" | grep -c "^$t-" || true)"
+  execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
+  # Fork mode prints no final stats: its last "#N: cov: ..." line counts them.
+  [[ -n $execs ]] || execs="$(grep -oE '^#[0-9]+: cov' "$log" | tail -1 | grep -oE '[0-9]+' || echo 0)"
+  hangs=0
+  if [[ ${#extra[@]} -gt 0 ]]; then
+    hangs="$(ls "$build_dir/findings" | grep -c "^$t-timeout-" || true)"
+    [[ $rc -ne 0 && $(grep -c 'ERROR: libFuzzer\|ERROR: AddressSanitizer\|runtime error' "$log") -eq 0 ]] && rc=0
+  fi
+  found="$(ls "$build_dir/findings" | grep -v "^$t-timeout-" | grep -c "^$t-" || true)"
+  [[ ${#extra[@]} -gt 0 ]] || found="$(ls "$build_dir/findings" | grep -c "^$t-" || true)"
   corpus="$(ls "$grown" | wc -l)"
   printf '%s\t%s\t%s\t%s\t%s\n' "$t" "$execs" "$((SECONDS - start))" "$corpus" "$found" >> "$report"
-  printf 'fuzz.sh: %-20s %10s executions in %4s s, corpus %5s, findings %s%s\n' "$t" "$execs" \
-    "$((SECONDS - start))" "$corpus" "$found" "$([[ $rc -ne 0 ]] && echo " (exit $rc: $log)")"
+  printf 'fuzz.sh: %-20s %10s executions in %4s s, corpus %5s, findings %s%s%s\n' "$t" "$execs" \
+    "$((SECONDS - start))" "$corpus" "$found" "$([[ $hangs -gt 0 ]] && echo ", hangs in HDF5 $hangs")" \
+    "$([[ $rc -ne 0 ]] && echo " (exit $rc: $log)")"
   if [[ $rc -ne 0 || $found -ne 0 ]]; then status=1; fi
   if [[ $keep -eq 1 ]]; then
     merged="$build_dir/corpus/$t.merged"

@@ -8,6 +8,7 @@ add_library(egotwin_log
   egodex_importer.cc
   importer_common.cc
   importers.cc
+  isolated_read.cc
   jsonl_reader.cc
   keypoints_csv_importer.cc
   log_input.cc

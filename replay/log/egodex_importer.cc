@@ -13,6 +13,7 @@
 
 #include "replay/log/hdf5_handle.h"
 #include "replay/log/importer_common.h"
+#include "replay/log/isolated_read.h"
 #include "retarget/keypoint_angles.h"
 
 namespace egotwin::replay::importers {
@@ -501,7 +502,9 @@ void recordIntrinsics(const H5File& h5, TeleopLog& log, const Warnings& warn) {
 //   controller  the grip pose rebuilt from those keypoints
 //   headset     X_ArkitHeadset = X_ArkitCamera R_CameraHeadset (Arkit is
 //               y up like an OpenXR stage space)
-TeleopLog importEgoDex(const std::string& path, const ImportOptions& options, const Warnings& warn) {
+namespace {
+
+TeleopLog importEgoDexHere(const std::string& path, const ImportOptions& options, const Warnings& warn) {
   const Hdf5ErrorsSilenced quiet;  // the importer reports failures itself
   const H5File h5(path);
   std::vector<std::string> missing;
@@ -555,6 +558,15 @@ TeleopLog importEgoDex(const std::string& path, const ImportOptions& options, co
     reportHand(side, n, frames, options.min_confidence, warn, log);
   }
   return log;
+}
+
+}  // namespace
+
+TeleopLog importEgoDex(const std::string& path, const ImportOptions& options, const Warnings& warn) {
+  if (!(options.reader_timeout_s >= 0))
+    throw std::invalid_argument("ImportOptions::reader_timeout_s must be >= 0, got " + number(options.reader_timeout_s));
+  return readIsolated(path, options.reader_timeout_s, warn,
+                      [&](const Warnings& w) { return importEgoDexHere(path, options, w); });
 }
 
 }  // namespace egotwin::replay::importers

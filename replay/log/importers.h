@@ -94,6 +94,9 @@ struct ImportOptions {
   std::string trajectory;
   // rosbag2: the topic map (topic_map.h); "": the defaults the bag's topics give.
   std::string topic_map;
+  // s: egodex is read in a child process, stopped after this long (a crafted
+  // file can hang HDF5 1.10.8; docs/fuzzing.md); 0: read in this process.
+  double reader_timeout_s = 30;
 };
 
 // Metadata keys an importer states its assumptions under: "assumed.frames",

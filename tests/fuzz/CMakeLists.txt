@@ -6,7 +6,7 @@ set(fuzz_targets
   fuzz_request_head:egotwin_server fuzz_multipart:egotwin_server fuzz_job_request:egotwin_server
   fuzz_stream_sample:egotwin_server fuzz_urdf:egotwin_twin fuzz_mesh:egotwin_twin
   fuzz_robot_config:egotwin_twin fuzz_hand_map:egotwin_retarget fuzz_scene:egotwin_twin
-  fuzz_log:egotwin_log fuzz_egodex:egotwin_log)
+  fuzz_log:egotwin_log fuzz_egodex:egotwin_log fuzz_rosbag:egotwin_log)
 add_custom_target(fuzz-targets)
 foreach(entry ${fuzz_targets})
   string(REPLACE ":" ";" parts ${entry})

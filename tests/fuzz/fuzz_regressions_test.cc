@@ -4,6 +4,8 @@
 // fault, left to it) at least no crash.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -56,6 +58,22 @@ TEST(FuzzRegressions, EgoDexCorruptSuperblockIsAnError) {
   const std::string path = regression("egodex_corrupt_superblock.hdf5");
   const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
   EXPECT_NE(why.find("cannot be opened as an HDF5 file"), std::string::npos) << why;
+}
+
+// fuzz_egodex: HDF5 1.10.8 hangs reading a variable-length string
+// attribute of this file (inside H5Aread); EgoDex is read in a child process
+// stopped at its time limit, so the import ends with an error naming the
+// file instead of never ending.
+TEST(FuzzRegressions, EgoDexFileThatHangsHdf5EndsInAnError) {
+  const std::string path = regression("egodex_hdf5_hangs_reading_an_attribute.hdf5");
+  replay::ImportOptions options;
+  options.reader_timeout_s = 1;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", options); });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(why.find("did not finish in 1 s"), std::string::npos) << why;
+  EXPECT_NE(why.find(path), std::string::npos) << why;
+  EXPECT_LT(seconds, 30) << "stopped at its limit, give or take the kill";
 }
 
 // fuzz_log: a .npz member whose header claimed 4 GB from a few deflated

@@ -105,188 +105,212 @@ PoseSample toSample(double t, const Eigen::Isometry3d& X) {
   return p;
 }
 
-}  // namespace
 
-TeleopLog importRosbag2(const std::string& path, const ImportOptions& options, const Warnings& warn) {
-  std::unique_ptr<RosBag> opened;
-  try {
-    opened = std::make_unique<RosBag>(path);
-  } catch (const LogError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw LogError(path, 0, e.what());
-  }
-  const RosBag& bag = *opened;
-  const TopicMap map = options.topic_map.empty() ? defaultTopicMap(bag) : readTopicMap(options.topic_map);
-  const std::string map_name = map.file.empty() ? std::string("the default topic map") : map.file;
+// One import: the map's roles, the types, the decoded samples (times in
+// ns), then the log.
+class BagImport {
+ public:
+  BagImport(const std::string& path, const RosBag& bag, TopicMap map)
+      : path_(path), bag_(bag), map_(std::move(map)),
+        map_name_(map_.file.empty() ? std::string("the default topic map") : map_.file) {}
 
-  // Which topic plays which role; every topic the map names must be there.
-  std::map<std::string, Role> roles;
-  auto bagTopics = [&] {
+  void assignRoles();
+  void loadTypes();
+  void decode();
+  TeleopLog build(const Warnings& warn);
+
+ private:
+  std::string bagTopics() const {
     std::vector<std::string> names;
-    for (const BagTopic& t : bag.topics()) names.push_back(t.name + " (" + t.type + ")");
+    for (const BagTopic& t : bag_.topics()) names.push_back(t.name + " (" + t.type + ")");
     return listNames(names, 40);
-  };
-  auto want = [&](const std::string& topic, Role role) {
-    if (topic.empty()) return;
-    if (!bag.topic(topic))
-      throw LogError(path, 0, map_name + ": " + role.key + " names topic '" + topic +
-                                  "', which the bag does not hold; its topics: " + bagTopics());
-    if (roles.count(topic) && !(role.pose && roles[topic].pose))
-      throw LogError(path, 0, map_name + ": topic '" + topic + "' is given two roles (" + roles[topic].key + ", " +
-                                  role.key + ")");
-    if (!roles.count(topic)) roles[topic] = role;
-  };
-  want(map.robot_state, Role{"robot_state"});
-  // Pose roles may share a TF topic: kept per (topic, role) below.
-  std::vector<std::pair<Role, const PoseTopic*>> pose_roles;
-  if (map.headset) pose_roles.push_back({Role{"headset", &*map.headset, -1}, &*map.headset});
-  for (int s = 0; s < 2; ++s)
-    if (map.controller[s])
-      pose_roles.push_back({Role{s == 0 ? "controller_left" : "controller_right", &*map.controller[s], s},
-                            &*map.controller[s]});
-  for (const auto& [role, pose] : pose_roles) want(pose->topic, role);
-  for (int s = 0; s < 2; ++s) want(map.glove[s], Role{s == 0 ? "glove_left" : "glove_right", nullptr, s});
-  for (const std::string& g : map.gloves) want(g, Role{"gloves", nullptr, -1});
-  if (roles.empty())
-    throw LogError(path, 0, map_name + " maps no topic of this bag to a stream; give --topic-map FILE "
-                            "(docs/log-format.md, \"ROS 2 bags\"). The bag's topics: " + bagTopics());
+  }
+  void want(const std::string& topic, Role role);
+  void robotState(const RosValue& msg, std::int64_t received);
+  void glove(const Role& role, const std::string& type, const RosValue& msg, std::int64_t received);
+  void state(TeleopLog& log) const;
 
-  // Types: the bag's own definitions first, the built-in ones otherwise.
-  ros::RosTypeRegistry types;
-  std::vector<int> wanted;
-  for (std::size_t i = 0; i < bag.topics().size(); ++i) {
-    const BagTopic& t = bag.topics()[i];
-    if (!roles.count(t.name)) continue;
-    wanted.push_back(static_cast<int>(i));
+  const std::string& path_;
+  const RosBag& bag_;
+  const TopicMap map_;
+  const std::string map_name_;
+  std::map<std::string, Role> roles_;                        // by topic
+  std::vector<std::pair<Role, const PoseTopic*>> pose_roles_;  // pose roles may share a TF topic
+  ros::RosTypeRegistry types_;
+  std::vector<int> wanted_;
+  // Decoded: ns, values.
+  std::vector<std::pair<std::int64_t, std::vector<double>>> robot_;  // positions in robot_names_ order
+  std::vector<std::string> robot_names_;
+  std::size_t robot_skipped_ = 0, decoded_ = 0;
+  std::map<std::string, std::vector<StampedPose>> poses_;  // by role key
+  std::array<std::vector<std::pair<std::int64_t, retarget::GloveValues>>, 2> gloves_;
+};
+
+// Which topic plays which role; every topic the map names must be there.
+void BagImport::want(const std::string& topic, Role role) {
+  if (topic.empty()) return;
+  if (!bag_.topic(topic))
+    throw LogError(path_, 0, map_name_ + ": " + role.key + " names topic '" + topic +
+                                 "', which the bag does not hold; its topics: " + bagTopics());
+  if (roles_.count(topic) && !(role.pose && roles_[topic].pose))
+    throw LogError(path_, 0, map_name_ + ": topic '" + topic + "' is given two roles (" + roles_[topic].key + ", " +
+                                 role.key + ")");
+  if (!roles_.count(topic)) roles_[topic] = role;
+}
+
+void BagImport::assignRoles() {
+  want(map_.robot_state, Role{"robot_state"});
+  if (map_.headset) pose_roles_.push_back({Role{"headset", &*map_.headset, -1}, &*map_.headset});
+  for (int s = 0; s < 2; ++s)
+    if (map_.controller[s])
+      pose_roles_.push_back({Role{s == 0 ? "controller_left" : "controller_right", &*map_.controller[s], s},
+                             &*map_.controller[s]});
+  for (const auto& [role, pose] : pose_roles_) want(pose->topic, role);
+  for (int s = 0; s < 2; ++s) want(map_.glove[s], Role{s == 0 ? "glove_left" : "glove_right", nullptr, s});
+  for (const std::string& g : map_.gloves) want(g, Role{"gloves", nullptr, -1});
+  if (roles_.empty())
+    throw LogError(path_, 0, map_name_ + " maps no topic of this bag to a stream; give --topic-map FILE "
+                             "(docs/log-format.md, \"ROS 2 bags\"). The bag's topics: " + bagTopics());
+}
+
+// The bag's own definitions first, the built-in ones otherwise.
+void BagImport::loadTypes() {
+  for (std::size_t i = 0; i < bag_.topics().size(); ++i) {
+    const BagTopic& t = bag_.topics()[i];
+    if (!roles_.count(t.name)) continue;
+    wanted_.push_back(static_cast<int>(i));
     if (t.serialization != "cdr")
-      throw LogError(path, 0, "topic '" + t.name + "' is serialised as '" + t.serialization + "', not CDR");
+      throw LogError(path_, 0, "topic '" + t.name + "' is serialised as '" + t.serialization + "', not CDR");
     if (t.definition_encoding == "ros2msg" && !t.definition.empty()) {
       try {
-        types.addDefinition(t.type, t.definition);
+        types_.addDefinition(t.type, t.definition);
       } catch (const std::exception& e) {
-        throw LogError(path, 0, "topic '" + t.name + "': its embedded definition: " + e.what());
+        throw LogError(path_, 0, "topic '" + t.name + "': its embedded definition: " + e.what());
       }
-    } else if (!types.has(t.type)) {
-      throw LogError(path, 0, "topic '" + t.name + "' is of type " + t.type +
-                                  ", which the bag does not define (" +
-                                  (t.definition_encoding.empty() ? "no definition" : t.definition_encoding) +
-                                  ") and which is not built in");
+    } else if (!types_.has(t.type)) {
+      throw LogError(path_, 0, "topic '" + t.name + "' is of type " + t.type + ", which the bag does not define (" +
+                                   (t.definition_encoding.empty() ? "no definition" : t.definition_encoding) +
+                                   ") and which is not built in");
     }
   }
+}
 
-  // Decode, by role.
-  std::vector<std::pair<std::int64_t, std::vector<double>>> robot;  // ns, positions in `robot_names` order
-  std::vector<std::string> robot_names;
-  std::size_t robot_skipped = 0;
-  std::map<std::string, std::vector<StampedPose>> poses;  // by role key
-  std::array<std::vector<std::pair<std::int64_t, retarget::GloveValues>>, 2> gloves;
-  std::size_t decoded = 0;
-  bag.messages(wanted, [&](const BagTopic& topic, std::int64_t received, std::string_view data) {
-    const Role& role = roles.at(topic.name);
+void BagImport::robotState(const RosValue& msg, std::int64_t received) {
+  const auto& names = msg["name"].asArray();
+  const auto& position = msg["position"].asArray();
+  if (position.size() != names.size()) {
+    ++robot_skipped_;
+    return;
+  }
+  if (robot_names_.empty())
+    for (const RosValue& n : names) robot_names_.push_back(n.asText());
+  std::vector<double> q(robot_names_.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto at = std::find(robot_names_.begin(), robot_names_.end(), names[i].asText());
+    if (at == robot_names_.end()) continue;
+    q[static_cast<std::size_t>(at - robot_names_.begin())] = position[i].asNumber();
+    ++found;
+  }
+  if (found != robot_names_.size() || names.size() != robot_names_.size()) {
+    ++robot_skipped_;
+    return;
+  }
+  robot_.emplace_back(stampOf(msg.find("header"), received, map_), std::move(q));
+}
+
+void BagImport::glove(const Role& role, const std::string& type, const RosValue& msg, std::int64_t received) {
+  if (type == "manus_ros2_msgs/ManusGlove") {
+    const std::string side = lower(msg["side"].asText());
+    const int s = side.rfind('l', 0) == 0 ? 0 : side.rfind('r', 0) == 0 ? 1 : -1;
+    if (s < 0) throw ros::RosError("side '" + msg["side"].asText() + "' is neither left nor right");
+    if (role.side >= 0 && role.side != s)
+      throw ros::RosError("the map gives it as " + role.key + ", the message says side '" + msg["side"].asText() + "'");
+    std::vector<std::pair<std::string, double>> named;
+    for (const RosValue& e : msg["ergonomics"].asArray()) named.emplace_back(e["type"].asText(), e["value"].asNumber());
+    gloves_[s].emplace_back(stampOf(msg.find("header"), received, map_), retarget::gloveFromNamed(named));
+  } else if (type == "std_msgs/Float64MultiArray" || type == "std_msgs/Float32MultiArray") {
+    std::vector<double> v;
+    for (const RosValue& x : msg["data"].asArray())
+      v.push_back(map_.glove_units == "rad" ? x.asNumber() * 180 / kPi : x.asNumber());
+    gloves_[role.side].emplace_back(received, retarget::gloveFromValues(v));
+  } else {
+    throw ros::RosError("a glove comes from std_msgs/msg/Float64MultiArray, Float32MultiArray or "
+                        "manus_ros2_msgs/msg/ManusGlove, not " + type);
+  }
+}
+
+void BagImport::decode() {
+  bag_.messages(wanted_, [&](const BagTopic& topic, std::int64_t received, std::string_view data) {
+    const Role& role = roles_.at(topic.name);
     const std::string type = ros::canonicalTypeName(topic.type);
     try {
-      const RosValue msg = types.decode(type, data);
-      ++decoded;
+      const RosValue msg = types_.decode(type, data);
+      ++decoded_;
       if (role.key == "robot_state") {
-        const auto& names = msg["name"].asArray();
-        const auto& position = msg["position"].asArray();
-        if (position.size() != names.size()) {
-          ++robot_skipped;
-          return;
-        }
-        if (robot_names.empty())
-          for (const RosValue& n : names) robot_names.push_back(n.asText());
-        std::vector<double> q(robot_names.size(), std::numeric_limits<double>::quiet_NaN());
-        std::size_t found = 0;
-        for (std::size_t i = 0; i < names.size(); ++i) {
-          const auto at = std::find(robot_names.begin(), robot_names.end(), names[i].asText());
-          if (at == robot_names.end()) continue;
-          q[static_cast<std::size_t>(at - robot_names.begin())] = position[i].asNumber();
-          ++found;
-        }
-        if (found != robot_names.size() || names.size() != robot_names.size()) {
-          ++robot_skipped;
-          return;
-        }
-        robot.emplace_back(stampOf(msg.find("header"), received, map), std::move(q));
+        robotState(msg, received);
       } else if (role.pose) {
-        for (const auto& [r, pose] : pose_roles)
-          if (pose->topic == topic.name) poseSamples(msg, type, *pose, received, map, poses[r.key]);
-      } else if (type == "manus_ros2_msgs/ManusGlove") {
-        const std::string side = lower(msg["side"].asText());
-        const int s = side.rfind('l', 0) == 0 ? 0 : side.rfind('r', 0) == 0 ? 1 : -1;
-        if (s < 0) throw ros::RosError("side '" + msg["side"].asText() + "' is neither left nor right");
-        if (role.side >= 0 && role.side != s)
-          throw ros::RosError("the map gives it as " + role.key + ", the message says side '" +
-                              msg["side"].asText() + "'");
-        std::vector<std::pair<std::string, double>> named;
-        for (const RosValue& e : msg["ergonomics"].asArray())
-          named.emplace_back(e["type"].asText(), e["value"].asNumber());
-        gloves[s].emplace_back(stampOf(msg.find("header"), received, map), retarget::gloveFromNamed(named));
-      } else if (type == "std_msgs/Float64MultiArray" || type == "std_msgs/Float32MultiArray") {
-        std::vector<double> v;
-        for (const RosValue& x : msg["data"].asArray())
-          v.push_back(map.glove_units == "rad" ? x.asNumber() * 180 / kPi : x.asNumber());
-        gloves[role.side].emplace_back(received, retarget::gloveFromValues(v));
+        for (const auto& [r, pose] : pose_roles_)
+          if (pose->topic == topic.name) poseSamples(msg, type, *pose, received, map_, poses_[r.key]);
       } else {
-        throw ros::RosError("a glove comes from std_msgs/msg/Float64MultiArray, Float32MultiArray or "
-                            "manus_ros2_msgs/msg/ManusGlove, not " + type);
+        glove(role, type, msg, received);
       }
     } catch (const std::exception& e) {
-      throw LogError(path, 0, "topic '" + topic.name + "' (" + role.key + ") message at " +
-                                  std::to_string(received) + " ns: " + e.what());
+      throw LogError(path_, 0, "topic '" + topic.name + "' (" + role.key + ") message at " +
+                                   std::to_string(received) + " ns: " + e.what());
     }
   });
+}
 
+TeleopLog BagImport::build(const Warnings& warn) {
   // Times from the earliest sample of any stream.
   std::int64_t t0 = std::numeric_limits<std::int64_t>::max();
-  for (const auto& r : robot) t0 = std::min(t0, r.first);
-  for (const auto& [key, samples] : poses)
+  for (const auto& r : robot_) t0 = std::min(t0, r.first);
+  for (const auto& [key, samples] : poses_)
     for (const StampedPose& p : samples) t0 = std::min(t0, p.ns);
-  for (const auto& g : gloves)
+  for (const auto& g : gloves_)
     for (const auto& x : g) t0 = std::min(t0, x.first);
   if (t0 == std::numeric_limits<std::int64_t>::max())
-    throw LogError(path, 0, "the mapped topics hold no message (" + map_name + ")");
+    throw LogError(path_, 0, "the mapped topics hold no message (" + map_name_ + ")");
   auto seconds = [t0](std::int64_t ns) { return static_cast<double>(ns - t0) * 1e-9; };
   auto byTime = [](auto& v) {
     std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.ns < b.ns; });
   };
 
   TeleopLog log;
-  log.file = path;
+  log.file = path_;
   log.meta.source = "rosbag2";
   log.meta.xr_convention = "openxr";
-  log.meta.extra["rosbag2.storage"] = bag.storage();
-  if (!map.file.empty()) log.meta.extra["rosbag2.topic_map"] = map.file;
-  for (const auto& [topic, role] : roles)
+  log.meta.extra["rosbag2.storage"] = bag_.storage();
+  if (!map_.file.empty()) log.meta.extra["rosbag2.topic_map"] = map_.file;
+  for (const auto& [topic, role] : roles_)
     log.meta.extra["rosbag2.topic." + role.key] += (log.meta.extra["rosbag2.topic." + role.key].empty() ? "" : " ") + topic;
 
-  for (auto& [key, samples] : poses) byTime(samples);
+  for (auto& [key, samples] : poses_) byTime(samples);
   std::vector<StampedPose> headset;
-  if (poses.count("headset")) headset = poses["headset"];
-  for (const StampedPose& h : headset) log.headset.push_back(toSample(seconds(h.ns), toOpenXr(h.X, map.convention)));
+  if (poses_.count("headset")) headset = poses_.at("headset");
+  for (const StampedPose& h : headset) log.headset.push_back(toSample(seconds(h.ns), toOpenXr(h.X, map_.convention)));
   for (int s = 0; s < 2; ++s) {
     const std::string key = s == 0 ? "controller_left" : "controller_right";
-    if (!poses.count(key)) continue;
-    if (map.controllers_relative_to == "world" && headset.empty())
-      throw LogError(path, 0, map_name + ": controllers_relative_to: world needs a headset topic");
-    for (const StampedPose& c : poses[key]) {
+    if (!poses_.count(key)) continue;
+    if (map_.controllers_relative_to == "world" && headset.empty())
+      throw LogError(path_, 0, map_name_ + ": controllers_relative_to: world needs a headset topic");
+    for (const StampedPose& c : poses_.at(key)) {
       const Eigen::Isometry3d X_HC =
-          map.controllers_relative_to == "world" ? Eigen::Isometry3d(poseAt(headset, c.ns).inverse() * c.X) : c.X;
-      log.controller[s].push_back(toSample(seconds(c.ns), toOpenXr(X_HC, map.convention)));
+          map_.controllers_relative_to == "world" ? Eigen::Isometry3d(poseAt(headset, c.ns).inverse() * c.X) : c.X;
+      log.controller[s].push_back(toSample(seconds(c.ns), toOpenXr(X_HC, map_.convention)));
     }
   }
   for (int s = 0; s < 2; ++s) {
-    std::stable_sort(gloves[s].begin(), gloves[s].end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [ns, values] : gloves[s]) log.glove[s].push_back({seconds(ns), values});
+    std::stable_sort(gloves_[s].begin(), gloves_[s].end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [ns, values] : gloves_[s]) log.glove[s].push_back({seconds(ns), values});
   }
-  std::stable_sort(robot.begin(), robot.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  log.robot_state.names = robot_names;
-  for (auto& [ns, q] : robot) log.robot_state.samples.push_back({seconds(ns), std::move(q)});
-  if (robot_skipped)
-    warn.add("robot_state: " + std::to_string(robot_skipped) + " JointState message(s) skipped: their names differ "
-             "from the first message's (" + listNames(robot_names, 8) + ") or they hold no position for each name");
+  std::stable_sort(robot_.begin(), robot_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  log.robot_state.names = robot_names_;
+  for (auto& [ns, q] : robot_) log.robot_state.samples.push_back({seconds(ns), std::move(q)});
+  if (robot_skipped_)
+    warn.add("robot_state: " + std::to_string(robot_skipped_) + " JointState message(s) skipped: their names differ "
+             "from the first message's (" + listNames(robot_names_, 8) + ") or they hold no position for each name");
 
   // The rate of the stream with the most samples.
   std::vector<double> times;
@@ -302,24 +326,47 @@ TeleopLog importRosbag2(const std::string& path, const ImportOptions& options, c
   consider(log.headset);
   consider(log.robot_state.samples);
   log.meta.extra["rate_hz"] = number(medianRate(times));
-  log.meta.extra["import.messages"] = std::to_string(decoded);
+  log.meta.extra["import.messages"] = std::to_string(decoded_);
+  state(log);
+  return log;
+}
+
+// What the import assumed, in the log's metadata.
+void BagImport::state(TeleopLog& log) const {
   stateAssumption(log, "frames",
-                  map.controllers_relative_to == "world"
+                  map_.controllers_relative_to == "world"
                       ? "controller poses are in the world frame of the headset's; made relative to the headset "
                         "interpolated at each controller sample"
                       : "controller poses are relative to the headset (controllers_relative_to: headset)");
   stateAssumption(log, "conventions",
-                  "poses in " + std::string(map.convention == "ros"     ? "ROS REP 103 (x forward, y left, z up)"
-                                            : map.convention == "unity" ? "Unity (left-handed, y up, z forward)"
+                  "poses in " + std::string(map_.convention == "ros"     ? "ROS REP 103 (x forward, y left, z up)"
+                                            : map_.convention == "unity" ? "Unity (left-handed, y up, z forward)"
                                                                         : "OpenXR") +
                       " axes, turned into OpenXR's");
-  stateAssumption(log, "time", map.time == "header"
+  stateAssumption(log, "time", map_.time == "header"
                                    ? "t from each message's header stamp (the receive time where it has none), "
                                      "from the earliest sample"
                                    : "t from each message's receive time, from the earliest sample");
   stateAssumption(log, "units", "positions in m; robot joints in rad (revolute) or m (prismatic); array gloves in " +
-                                    map.glove_units + (map.glove_units == "rad" ? " (converted to deg)" : ""));
-  return log;
+                                    map_.glove_units + (map_.glove_units == "rad" ? " (converted to deg)" : ""));
+}
+
+}  // namespace
+
+TeleopLog importRosbag2(const std::string& path, const ImportOptions& options, const Warnings& warn) {
+  std::unique_ptr<RosBag> opened;
+  try {
+    opened = std::make_unique<RosBag>(path);
+  } catch (const LogError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw LogError(path, 0, e.what());
+  }
+  BagImport import(path, *opened, options.topic_map.empty() ? defaultTopicMap(*opened) : readTopicMap(options.topic_map));
+  import.assignRoles();
+  import.loadTypes();
+  import.decode();
+  return import.build(warn);
 }
 
 }  // namespace egotwin::replay::importers

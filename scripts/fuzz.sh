@@ -65,7 +65,10 @@ for t in "${targets[@]}"; do
   # hang HDF5 1.10.8 (the product bounds them: replay/log/isolated_read.h);
   # those are counted as hangs, apart from the findings.
   extra=()
-  if [[ $t == fuzz_egodex ]]; then extra=(-fork=1 -ignore_timeouts=1); fi
+  # It goes on past crashes too: HDF5 1.10.8 has memory errors of its own on
+  # crafted files (contained by that child process); each crash input is
+  # replayed below and counted as HDF5's only where its stack starts there.
+  if [[ $t == fuzz_egodex ]]; then extra=(-fork=1 -ignore_timeouts=1 -ignore_crashes=1); fi
   set +e
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}" \
@@ -77,17 +80,24 @@ for t in "${targets[@]}"; do
   execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
   # Fork mode prints no final stats: its last "#N: cov: ..." line counts them.
   [[ -n $execs ]] || execs="$(grep -oE '^#[0-9]+: cov' "$log" | tail -1 | grep -oE '[0-9]+' || echo 0)"
-  hangs=0
+  hangs=0 hdf5=0
+  found="$(ls "$build_dir/findings" | grep -c "^$t-" || true)"
   if [[ ${#extra[@]} -gt 0 ]]; then
     hangs="$(ls "$build_dir/findings" | grep -c "^$t-timeout-" || true)"
-    [[ $rc -ne 0 && $(grep -c 'ERROR: libFuzzer\|ERROR: AddressSanitizer\|runtime error' "$log") -eq 0 ]] && rc=0
+    # A crash is HDF5's when the first frame of its report below the
+    # sanitizer's own is in libhdf5; the rest are ours.
+    for crash in "$build_dir/findings/$t-crash-"*; do
+      [[ -e $crash ]] || continue
+      top="$(timeout 60 "$build_dir/tests/fuzz/$t" "$crash" 2>&1 | grep -E '^ +#[0-9]+ ' | grep -v -E 'interceptor|sanitizer|__asan|__ubsan' | head -1)"
+      if [[ $top == *libhdf5* ]]; then hdf5=$((hdf5 + 1)); fi
+    done
+    found=$((found - hangs - hdf5))
+    rc=0  # fork mode's own exit status counts what it ignored
   fi
-  found="$(ls "$build_dir/findings" | grep -v "^$t-timeout-" | grep -c "^$t-" || true)"
-  [[ ${#extra[@]} -gt 0 ]] || found="$(ls "$build_dir/findings" | grep -c "^$t-" || true)"
   corpus="$(ls "$grown" | wc -l)"
   printf '%s\t%s\t%s\t%s\t%s\n' "$t" "$execs" "$((SECONDS - start))" "$corpus" "$found" >> "$report"
   printf 'fuzz.sh: %-20s %10s executions in %4s s, corpus %5s, findings %s%s%s\n' "$t" "$execs" \
-    "$((SECONDS - start))" "$corpus" "$found" "$([[ $hangs -gt 0 ]] && echo ", hangs in HDF5 $hangs")" \
+    "$((SECONDS - start))" "$corpus" "$found" "$([[ $hangs -gt 0 || $hdf5 -gt 0 ]] && echo ", in HDF5: $hangs hangs, $hdf5 crashes")" \
     "$([[ $rc -ne 0 ]] && echo " (exit $rc: $log)")"
   if [[ $rc -ne 0 || $found -ne 0 ]]; then status=1; fi
   if [[ $keep -eq 1 ]]; then

@@ -108,7 +108,7 @@ TeleopLog readIsolated(const std::string& path, double timeout_s, const Warnings
     throw LogError(path, 0, "its reader ended without an answer (" +
                                 (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
                                                      : "exit " + std::to_string(WEXITSTATUS(status))) +
-                                ")");
+                                "): a damaged or crafted file can crash the HDF5 library (docs/fuzzing.md)");
   if (got[0] == 'E') {
     const auto [line, what] = located(path, got.substr(1));
     throw LogError(path, line, what);

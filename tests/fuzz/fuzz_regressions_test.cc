@@ -76,6 +76,17 @@ TEST(FuzzRegressions, EgoDexFileThatHangsHdf5EndsInAnError) {
   EXPECT_LT(seconds, 30) << "stopped at its limit, give or take the kill";
 }
 
+// fuzz_egodex: HDF5 1.10.8 reads past a global heap collection of this
+// file (memcpy of overlapping ranges in H5HG_read, from H5Aread) and, without
+// the sanitizers, dies of SIGSEGV. The child process that reads EgoDex dies
+// instead of the importer's: an error naming the file.
+TEST(FuzzRegressions, EgoDexFileThatCrashesHdf5EndsInAnError) {
+  const std::string path = regression("egodex_hdf5_global_heap_overlap.hdf5");
+  const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
+  EXPECT_NE(why.find("ended without an answer"), std::string::npos) << why;
+  EXPECT_NE(why.find(path), std::string::npos) << why;
+}
+
 // fuzz_log: a .npz member whose header claimed 4 GB from a few deflated
 // bytes was allocated before inflating.
 TEST(FuzzRegressions, NpzMemberSizeBeyondDeflateIsRefused) {

@@ -170,8 +170,22 @@ TeleopLog LogSource::open(LogReadReport* report) const {
   o.trajectory = trajectory;
   o.topic_map = topic_map;
   TeleopLog opened = openLog(log, from, o, report);
-  if (!calibration_overlay.empty())
-    applyOperatorCalibration(opened, retarget::loadOperatorCalibration(calibration_overlay));
+  std::string overlay = calibration_overlay;
+  // Else the overlay the log's metadata names (`calibration_overlay`), a
+  // file in the log's folder or below it: a log cannot point its reader
+  // anywhere else (the server's data root stays the limit).
+  const auto named = opened.meta.extra.find("calibration_overlay");
+  if (overlay.empty() && named != opened.meta.extra.end() && !named->second.empty()) {
+    const fs::path rel(named->second);
+    const bool inside = rel.is_relative() && std::none_of(rel.begin(), rel.end(), [](const fs::path& p) { return p == ".."; });
+    if (!inside)
+      throw LogError(log, 0, "metadata calibration_overlay '" + named->second +
+                                 "' must name a file in the log's folder or below it (no absolute path, no '..')");
+    overlay = (fs::path(log).parent_path() / rel).string();
+    if (!fs::exists(overlay))
+      throw LogError(log, 0, "metadata calibration_overlay names " + overlay + ", which is not there");
+  }
+  if (!overlay.empty()) applyOperatorCalibration(opened, retarget::loadOperatorCalibration(overlay));
   return opened;
 }
 

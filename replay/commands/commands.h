@@ -60,7 +60,9 @@ struct LogSource {
   std::string time_units = "s";    // pose-csv: s, ms, us or ticks
   std::string trajectory;          // aria-mps: the closed-loop trajectory CSV
   std::string topic_map;           // rosbag2: which topic holds what (docs/log-format.md)
-  std::string calibration_overlay;  // an operator calibration (egotwin calibrate) applied to the glove values
+  // An operator calibration (egotwin calibrate) applied to the glove values;
+  // "": the one the log's metadata names as `calibration_overlay`, if any.
+  std::string calibration_overlay;
 
   TeleopLog open(LogReadReport* report) const;
 };

@@ -204,5 +204,42 @@ TEST(OperatorCalibration, CalibrateWritesWhatTheOverlayOptionReads) {
   EXPECT_LT(worst, 2.5) << "deg: within the fit's error times the largest reading, and the noise's rounding";
 }
 
+// A log may name its overlay in its metadata (a file beside it); the option
+// wins over it, and a name outside the log's folder is refused.
+TEST(OperatorCalibration, TheLogsMetadataCanNameItsOverlay) {
+  test::TempDir dir;
+  const std::string biased = (dir.path() / "biased.jsonl").string(), cal = (dir.path() / "cal.yaml").string();
+  std::string out;
+  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario hand-exercise --seed 3 "
+                          "--calibration-segment --bias-gain 0.1 --bias-offset-deg 6 --out " +
+                          test::shellQuote(biased) + " 2>&1", out), 0)
+      << out;
+  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " calibrate " + test::shellQuote(biased) +
+                          " --out " + test::shellQuote(cal) + " 2>&1", out), 0)
+      << out;
+  LogSource explicit_source;
+  explicit_source.log = biased;
+  explicit_source.calibration_overlay = cal;
+  const TeleopLog by_option = explicit_source.open(nullptr);
+
+  TeleopLog named = readLog(biased);
+  named.meta.extra["calibration_overlay"] = "cal.yaml";
+  const std::string named_path = (dir.path() / "named.jsonl").string();
+  writeLog(named, named_path);
+  LogSource by_metadata;
+  by_metadata.log = named_path;
+  const TeleopLog corrected = by_metadata.open(nullptr);
+  ASSERT_EQ(corrected.glove[1].size(), by_option.glove[1].size());
+  for (std::size_t k = 0; k < corrected.glove[1].size(); ++k)
+    for (int i = 0; i < 20; ++i) ASSERT_EQ(corrected.glove[1][k].values[i], by_option.glove[1][k].values[i]);
+
+  for (const char* outside : {"../cal.yaml", "/etc/passwd"}) {
+    named.meta.extra["calibration_overlay"] = outside;
+    writeLog(named, named_path);
+    const std::string why = test::errorOf([&] { by_metadata.open(nullptr); });
+    EXPECT_NE(why.find("must name a file in the log's folder"), std::string::npos) << why;
+  }
+}
+
 }  // namespace
 }  // namespace egotwin::replay

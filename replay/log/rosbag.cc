@@ -210,7 +210,13 @@ RosBag::RosBag(const std::string& path) : path_(path) {
       const twin::YamlField rel = info["relative_file_paths"];
       if (!rel.node.IsSequence() || rel.node.size() == 0) rel.fail("expected a list of the bag's files");
       for (std::size_t i = 0; i < rel.node.size(); ++i) {
-        const std::string f = (fs::path(path) / rel.at(i).text()).string();
+        // rosbag2 writes its files inside the bag's folder; a name that
+        // leaves it (absolute, or through '..') is refused, so a bag cannot
+        // make its reader open files elsewhere (the server's data root).
+        const fs::path name(rel.at(i).text());
+        if (name.is_absolute() || std::any_of(name.begin(), name.end(), [](const fs::path& p) { return p == ".."; }))
+          rel.at(i).fail("'" + name.string() + "' is not a file in the bag's folder");
+        const std::string f = (fs::path(path) / name).string();
         if (!fs::exists(f)) rel.at(i).fail("names '" + f + "', which is not there");
         files_.push_back(f);
       }

@@ -211,6 +211,21 @@ TEST(Rosbag2Import, TopicMapErrorsNameTheFileTheKeyAndTheBagsTopics) {
   }
 }
 
+TEST(Rosbag2Import, ABagsFilesStayInItsFolder) {
+  test::TempDir dir;
+  writeJointBag(dir, 3);
+  for (const char* name : {"../joints.mcap", "/etc/hostname"}) {
+    dir.write("bag/metadata.yaml", std::string("rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n"
+                                               "  relative_file_paths: [") + name + "]\n");
+    try {
+      RosBag bag((dir.path() / "bag").string());
+      FAIL() << "opened " << name;
+    } catch (const twin::ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a file in the bag's folder"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(NativeLog, RobotStateNeedsItsJointsNamedFirstAndOnePositionEach) {
   const std::string meta = "{\"type\": \"meta\"}\n";
   EXPECT_THROW(parseLog(meta + "{\"type\": \"robot_state\", \"t\": 0, \"position\": [1]}\n", LogEncoding::kJsonLines,

@@ -2,12 +2,14 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 namespace egotwin::replay::importers {
@@ -46,6 +48,21 @@ std::pair<long, std::string> located(const std::string& path, const std::string&
   return {line, what};
 }
 
+// The child's address space may grow by this much: HDF5 allocates what a
+// crafted file's sizes claim, and a failed allocation is its error, where
+// an unbounded one would take the machine's memory.
+constexpr unsigned long long kChildMemoryBudget = 1ull << 30;  // bytes: 25 times a 5-minute episode
+
+// The address space in use (bytes, from /proc/self/statm), 0 if unknown.
+unsigned long long addressSpaceInUse() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long pages = 0;
+  const int got = std::fscanf(f, "%llu", &pages);
+  std::fclose(f);
+  return got == 1 ? pages * static_cast<unsigned long long>(::sysconf(_SC_PAGESIZE)) : 0;
+}
+
 }  // namespace
 
 TeleopLog readIsolated(const std::string& path, double timeout_s, const Warnings& warn,
@@ -61,6 +78,12 @@ TeleopLog readIsolated(const std::string& path, double timeout_s, const Warnings
   }
   if (pid == 0) {
     ::close(fds[0]);
+    // Relative to what is mapped already (a sanitized build maps terabytes
+    // of shadow memory before main).
+    if (const unsigned long long used = addressSpaceInUse()) {
+      const rlimit limit{used + kChildMemoryBudget, used + kChildMemoryBudget};
+      ::setrlimit(RLIMIT_AS, &limit);
+    }
     std::string answer;
     try {
       LogReadReport report;

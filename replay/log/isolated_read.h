@@ -4,6 +4,8 @@
 // attributes: docs/fuzzing.md). The child reads and imports, then hands the
 // log back as native JSON Lines (replay/log/log_io.h) with its warnings;
 // past the limit it is killed and the import is a LogError naming the file.
+// Its address space may grow by 1 GiB at most, so a file whose sizes claim
+// more fails to allocate in the child instead of taking the machine's memory.
 #pragma once
 
 #include <functional>

@@ -3,6 +3,9 @@
 // error naming the file and what is wrong, or (for a dependency's own
 // fault, left to it) at least no crash.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 
@@ -85,6 +88,31 @@ TEST(FuzzRegressions, EgoDexFileThatCrashesHdf5EndsInAnError) {
   const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
   EXPECT_NE(why.find("ended without an answer"), std::string::npos) << why;
   EXPECT_NE(why.find(path), std::string::npos) << why;
+}
+
+// fuzz_egodex: HDF5 1.10.8 allocates what this file's chunk sizes claim,
+// gigabytes, inside H5Dread; the reader's child process has a bounded
+// address space, so the allocation fails and the import is an error.
+TEST(FuzzRegressions, EgoDexFileThatMakesHdf5AllocateGigabytesEndsInAnError) {
+  const std::string path = regression("egodex_hdf5_allocates_past_the_file.hdf5");
+  const std::string why = test::errorOf([&] { replay::openLog(path, "egodex", {}); });
+  EXPECT_NE(why.find("cannot be read"), std::string::npos) << why;
+  EXPECT_NE(why.find(path), std::string::npos) << why;
+  // The reader's child, measured from a process of the test's own (whose
+  // only child it is): within its 1 GiB of address space beyond the parent's.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    try {
+      replay::openLog(path, "egodex", {});
+    } catch (const std::exception&) {
+    }
+    rusage children{};
+    ::getrusage(RUSAGE_CHILDREN, &children);
+    ::_exit(children.ru_maxrss < (3 << 19) ? 0 : 1);  // KB: 1.5 GB
+  }
+  int status = -1;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the reader's child grew past 1.5 GB";
 }
 
 // fuzz_log: a .npz member whose header claimed 4 GB from a few deflated

@@ -65,10 +65,11 @@ for t in "${targets[@]}"; do
   # hang HDF5 1.10.8 (the product bounds them: replay/log/isolated_read.h);
   # those are counted as hangs, apart from the findings.
   extra=()
-  # It goes on past crashes too: HDF5 1.10.8 has memory errors of its own on
-  # crafted files (contained by that child process); each crash input is
-  # replayed below and counted as HDF5's only where its stack starts there.
-  if [[ $t == fuzz_egodex ]]; then extra=(-fork=1 -ignore_timeouts=1 -ignore_crashes=1); fi
+  # It goes on past crashes and out-of-memory inputs too: HDF5 1.10.8 has
+  # memory errors of its own on crafted files (contained by that child
+  # process); each such input is replayed below and counted as HDF5's only
+  # where its stack says so.
+  if [[ $t == fuzz_egodex ]]; then extra=(-fork=1 -ignore_timeouts=1 -ignore_crashes=1 -ignore_ooms=1); fi
   set +e
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}" \
@@ -83,13 +84,16 @@ for t in "${targets[@]}"; do
   hangs=0 hdf5=0
   found="$(ls "$build_dir/findings" | grep -c "^$t-" || true)"
   if [[ ${#extra[@]} -gt 0 ]]; then
-    hangs="$(ls "$build_dir/findings" | grep -c "^$t-timeout-" || true)"
-    # A crash is HDF5's when the first frame of its report below the
-    # sanitizer's own is in libhdf5; the rest are ours.
-    for crash in "$build_dir/findings/$t-crash-"*; do
-      [[ -e $crash ]] || continue
-      top="$(timeout 60 "$build_dir/tests/fuzz/$t" "$crash" 2>&1 | grep -E '^ +#[0-9]+ ' | grep -v -E 'interceptor|sanitizer|__asan|__ubsan' | head -1)"
-      if [[ $top == *libhdf5* ]]; then hdf5=$((hdf5 + 1)); fi
+    # Each crash, out-of-memory and timeout input is replayed: it is HDF5's
+    # when the innermost frame of its report that is in libhdf5 or in our
+    # code is in libhdf5 (a hang: where the alarm found it); the rest are ours.
+    for art in "$build_dir/findings/$t-"{crash,oom,timeout}-*; do
+      [[ -e $art ]] || continue
+      first="$(timeout 120 "$build_dir/tests/fuzz/$t" -timeout="$timeout" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+        "$art" 2>&1 | grep -E '^ +#[0-9]+ ' | grep -E 'libhdf5|egotwin::' | head -1 || true)"
+      if [[ $first == *libhdf5* ]]; then
+        case "$art" in *-timeout-*) hangs=$((hangs + 1)) ;; *) hdf5=$((hdf5 + 1)) ;; esac
+      fi
     done
     found=$((found - hangs - hdf5))
     rc=0  # fork mode's own exit status counts what it ignored
@@ -97,7 +101,7 @@ for t in "${targets[@]}"; do
   corpus="$(ls "$grown" | wc -l)"
   printf '%s\t%s\t%s\t%s\t%s\n' "$t" "$execs" "$((SECONDS - start))" "$corpus" "$found" >> "$report"
   printf 'fuzz.sh: %-20s %10s executions in %4s s, corpus %5s, findings %s%s%s\n' "$t" "$execs" \
-    "$((SECONDS - start))" "$corpus" "$found" "$([[ $hangs -gt 0 || $hdf5 -gt 0 ]] && echo ", in HDF5: $hangs hangs, $hdf5 crashes")" \
+    "$((SECONDS - start))" "$corpus" "$found" "$([[ $hangs -gt 0 || $hdf5 -gt 0 ]] && echo ", in HDF5: $hangs hangs, $hdf5 crashes or allocations")" \
     "$([[ $rc -ne 0 ]] && echo " (exit $rc: $log)")"
   if [[ $rc -ne 0 || $found -ne 0 ]]; then status=1; fi
   if [[ $keep -eq 1 ]]; then

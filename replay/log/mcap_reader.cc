@@ -9,22 +9,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "replay/log/mcap_format.h"
+
 namespace egotwin::replay {
 
 namespace {
 
-constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-
-// Opcodes (MCAP spec, "Records").
-enum : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kDataEnd = 0x0F,
-};
+using namespace mcap;  // the magic and the opcodes
 
 // Little-endian fields of one record's body.
 class Fields {
@@ -187,8 +178,8 @@ void readMcap(const std::string& path, const McapVisitor& visit, bool* truncated
   std::fseek(file.get(), 0, SEEK_END);
   const auto file_size = static_cast<std::uint64_t>(std::ftell(file.get()));
   std::fseek(file.get(), 0, SEEK_SET);
-  unsigned char magic[8];
-  if (std::fread(magic, 1, 8, file.get()) != 8 || std::memcmp(magic, kMagic, 8) != 0)
+  char magic[kMagicBytes];
+  if (std::fread(magic, 1, kMagicBytes, file.get()) != kMagicBytes || std::memcmp(magic, kMagic, kMagicBytes) != 0)
     throw std::runtime_error(path + ": not an MCAP file (no \\x89MCAP0\\r\\n magic at its start)");
   if (truncated) *truncated = false;
   std::uint64_t at = 8;

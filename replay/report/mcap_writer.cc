@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "replay/log/mcap_format.h"
+
 namespace egotwin::replay {
 
 namespace {
@@ -23,17 +25,7 @@ void str(std::string& s, const std::string& v) {
   s += v;
 }
 
-constexpr char kMagic[] = "\x89MCAP0\r\n";  // 8 bytes
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kStatistics = 0x0B,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
+using namespace mcap;  // the magic and the opcodes
 
 }  // namespace
 
@@ -41,7 +33,7 @@ McapWriter::McapWriter(const std::string& path, const std::string& profile)
     : file_(std::make_unique<twin::AtomicFile>(path)) {
   out_ = std::fopen(file_->temporaryPath().c_str(), "wb");
   if (!out_) throw std::runtime_error(path + ": cannot create the MCAP file: " + std::strerror(errno));
-  if (std::fwrite(kMagic, 1, 8, out_) != 8) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  if (std::fwrite(kMagic, 1, kMagicBytes, out_) != kMagicBytes) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   offset_ = 8;
   std::string header;
   str(header, profile);
@@ -170,7 +162,7 @@ void McapWriter::close() {
   u64(footer, offsets_start);
   u32(footer, 0);  // summary CRC: not computed
   record(kFooter, footer);
-  if (std::fwrite(kMagic, 1, 8, out_) != 8 || std::fclose(out_) != 0) {
+  if (std::fwrite(kMagic, 1, kMagicBytes, out_) != kMagicBytes || std::fclose(out_) != 0) {
     out_ = nullptr;
     throw std::runtime_error(file_->path() + ": cannot write: " + std::strerror(errno));
   }

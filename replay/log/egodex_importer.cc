@@ -272,14 +272,6 @@ PoseTrack readTransforms(const H5File& h5, const std::string& dataset, long fram
   return track;
 }
 
-PoseSample poseSample(double t, const Eigen::Isometry3d& X) {
-  PoseSample p;
-  p.t = t;
-  p.p = X.translation();
-  p.q = Eigen::Quaterniond(X.linear()).normalized();
-  return p;
-}
-
 // "egodex.<name>", the name's characters outside [A-Za-z0-9_.-] (which a
 // native CSV's metadata key may not hold) made '_'.
 std::string attributeKey(const std::string& name) {

@@ -25,6 +25,14 @@ Eigen::Isometry3d toOpenXr(const Eigen::Isometry3d& X, const std::string& conven
   return X;
 }
 
+PoseSample poseSample(double t, const Eigen::Isometry3d& X) {
+  PoseSample p;
+  p.t = t;
+  p.p = X.translation();
+  p.q = Eigen::Quaterniond(X.linear()).normalized();
+  return p;
+}
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;

@@ -99,6 +99,9 @@ class CsvReader {
 // and body alike, from "unity", "ros" (REP 103) or "openxr" axes.
 Eigen::Isometry3d toOpenXr(const Eigen::Isometry3d& X, const std::string& convention);
 
+// The pose as a log sample at t (s), its quaternion normalised.
+PoseSample poseSample(double t, const Eigen::Isometry3d& X);
+
 // One reader per format; each fills `warn` and returns the log.
 TeleopLog importManusCsv(const std::string& path, const ImportOptions& options, const Warnings& warn);
 TeleopLog importKeypointsCsv(const std::string& path, const ImportOptions& options, const Warnings& warn);

@@ -97,13 +97,6 @@ Eigen::Isometry3d poseAt(const std::vector<StampedPose>& samples, std::int64_t n
   return X;
 }
 
-PoseSample toSample(double t, const Eigen::Isometry3d& X) {
-  PoseSample p;
-  p.t = t;
-  p.p = X.translation();
-  p.q = Eigen::Quaterniond(X.linear()).normalized();
-  return p;
-}
 
 
 // One import: the map's roles, the types, the decoded samples (times in
@@ -289,7 +282,7 @@ TeleopLog BagImport::build(const Warnings& warn) {
   for (auto& [key, samples] : poses_) byTime(samples);
   std::vector<StampedPose> headset;
   if (poses_.count("headset")) headset = poses_.at("headset");
-  for (const StampedPose& h : headset) log.headset.push_back(toSample(seconds(h.ns), toOpenXr(h.X, map_.convention)));
+  for (const StampedPose& h : headset) log.headset.push_back(poseSample(seconds(h.ns), toOpenXr(h.X, map_.convention)));
   for (int s = 0; s < 2; ++s) {
     const std::string key = s == 0 ? "controller_left" : "controller_right";
     if (!poses_.count(key)) continue;
@@ -298,7 +291,7 @@ TeleopLog BagImport::build(const Warnings& warn) {
     for (const StampedPose& c : poses_.at(key)) {
       const Eigen::Isometry3d X_HC =
           map_.controllers_relative_to == "world" ? Eigen::Isometry3d(poseAt(headset, c.ns).inverse() * c.X) : c.X;
-      log.controller[s].push_back(toSample(seconds(c.ns), toOpenXr(X_HC, map_.convention)));
+      log.controller[s].push_back(poseSample(seconds(c.ns), toOpenXr(X_HC, map_.convention)));
     }
   }
   for (int s = 0; s < 2; ++s) {

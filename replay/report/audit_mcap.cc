@@ -2,10 +2,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <charconv>
-#include <cmath>
-
 #include "replay/report/foxglove_messages.h"
 
 namespace egotwin::replay {
@@ -25,12 +21,6 @@ json figuresSchema() {
             {"contacts", integer},
             {"max_depth_m", number},
             {"limit_excess_rad", number}}}};
-}
-
-void num(std::string& s, double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  s.append(b, r.ptr);
 }
 
 }  // namespace
@@ -54,13 +44,13 @@ void AuditMcap::add(const AuditedFrame& a) {
   const std::size_t overlapping = foxglove::appendContacts(buffer_, model_->link_name[0], a.contacts, ns);
   mcap_.write(it->second.contacts, t, buffer_);
 
-  buffer_ = "{\"timestamp\":{\"sec\":" + std::to_string(ns / 1000000000ull) +
-            ",\"nsec\":" + std::to_string(ns % 1000000000ull) + "},\"mapping\":" + json(a.mapping).dump() +
-            ",\"frame\":" + std::to_string(a.frame.index) + ",\"contacts\":" + std::to_string(overlapping) +
-            ",\"max_depth_m\":";
-  num(buffer_, a.max_depth);
+  buffer_ = "{\"timestamp\":";
+  foxglove::appendStamp(buffer_, ns);
+  buffer_ += ",\"mapping\":" + json(a.mapping).dump() + ",\"frame\":" + std::to_string(a.frame.index) +
+             ",\"contacts\":" + std::to_string(overlapping) + ",\"max_depth_m\":";
+  foxglove::appendNumber(buffer_, a.max_depth);
   buffer_ += ",\"limit_excess_rad\":";
-  num(buffer_, a.limit_excess);
+  foxglove::appendNumber(buffer_, a.limit_excess);
   buffer_ += "}";
   mcap_.write(it->second.figures, t, buffer_);
 }

@@ -27,33 +27,16 @@ json titled(const char* title, json schema) {
   return schema;
 }
 
-void num(std::string& s, double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  s.append(b, r.ptr);
-}
-void integer(std::string& s, std::uint64_t v) {
-  char b[24];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  s.append(b, r.ptr);
-}
-void stamp(std::string& s, std::uint64_t ns) {
-  s += "{\"sec\":";
-  integer(s, ns / 1000000000ull);
-  s += ",\"nsec\":";
-  integer(s, ns % 1000000000ull);
-  s += '}';
-}
 // Frame and joint names are the model's (letters, digits, _ - .), escaped
 // all the same.
 void quoted(std::string& s, const std::string& t) { s += json(t).dump(); }
 void xyz(std::string& s, const Eigen::Vector3d& p) {
   s += "{\"x\":";
-  num(s, p.x());
+  appendNumber(s, p.x());
   s += ",\"y\":";
-  num(s, p.y());
+  appendNumber(s, p.y());
   s += ",\"z\":";
-  num(s, p.z());
+  appendNumber(s, p.z());
   s += '}';
 }
 
@@ -61,7 +44,7 @@ void transform(std::string& s, std::uint64_t ns, const std::string& parent, cons
                const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
   s += "{\"timestamp\":";
-  stamp(s, ns);
+  appendStamp(s, ns);
   s += ",\"parent_frame_id\":";
   quoted(s, parent);
   s += ",\"child_frame_id\":";
@@ -69,17 +52,32 @@ void transform(std::string& s, std::uint64_t ns, const std::string& parent, cons
   s += ",\"translation\":";
   xyz(s, X.translation());
   s += ",\"rotation\":{\"x\":";
-  num(s, q.x());
+  appendNumber(s, q.x());
   s += ",\"y\":";
-  num(s, q.y());
+  appendNumber(s, q.y());
   s += ",\"z\":";
-  num(s, q.z());
+  appendNumber(s, q.z());
   s += ",\"w\":";
-  num(s, q.w());
+  appendNumber(s, q.w());
   s += "}}";
 }
 
 }  // namespace
+
+void appendNumber(std::string& s, double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  s.append(b, r.ptr);
+}
+
+void appendStamp(std::string& s, std::uint64_t ns) {
+  char b[24];
+  s += "{\"sec\":";
+  s.append(b, std::to_chars(b, b + sizeof b, ns / 1000000000ull).ptr);
+  s += ",\"nsec\":";
+  s.append(b, std::to_chars(b, b + sizeof b, ns % 1000000000ull).ptr);
+  s += '}';
+}
 
 json frameTransformsSchema() {
   const json one = object({{"timestamp", time()},
@@ -157,13 +155,13 @@ std::string jointNames(const twin::RobotModel& m) {
 
 void appendJointState(std::string& out, const std::string& names, const Eigen::VectorXd& q, std::uint64_t ns) {
   out += "{\"header\":{\"stamp\":";
-  stamp(out, ns);
+  appendStamp(out, ns);
   out += ",\"frame_id\":\"\"},\"name\":";
   out += names;
   out += ",\"position\":[";
   for (int c = 0; c < q.size(); ++c) {
     if (c) out += ',';
-    num(out, q[c]);
+    appendNumber(out, q[c]);
   }
   out += "],\"velocity\":[],\"effort\":[]}";
 }
@@ -172,7 +170,7 @@ std::size_t appendContacts(std::string& out, const std::string& frame_id,
                            const std::vector<twin::LinkPairDistance>& pairs, std::uint64_t ns) {
   std::size_t spheres = 0;
   out += "{\"deletions\":[],\"entities\":[{\"timestamp\":";
-  stamp(out, ns);
+  appendStamp(out, ns);
   out += ",\"frame_id\":";
   quoted(out, frame_id);
   out += ",\"id\":\"contacts\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,\"metadata\":[],"
@@ -193,7 +191,7 @@ std::size_t appendContacts(std::string& out, const std::string& frame_id,
 
 std::string compressedImage(const std::string& frame_id, const std::string& jpeg, std::uint64_t ns) {
   std::string out = "{\"timestamp\":";
-  stamp(out, ns);
+  appendStamp(out, ns);
   out += ",\"frame_id\":";
   quoted(out, frame_id);
   out += ",\"format\":\"jpeg\",\"data\":\"" + twin::base64Encode(jpeg) + "\"}";

@@ -33,6 +33,11 @@ nlohmann::json compressedImageSchema();
 // ns from s (0 for negative times).
 std::uint64_t nanoseconds(double t);
 
+// The pieces every message is written from: a number in its shortest
+// round-trip form, and a time as {"sec", "nsec"}.
+void appendNumber(std::string& out, double v);
+void appendStamp(std::string& out, std::uint64_t ns);
+
 // {"transforms": [...]} of `data` (forward kinematics already run).
 void appendFrameTransforms(std::string& out, const twin::RobotModel& model, const twin::KinematicsData& data,
                            std::uint64_t ns);

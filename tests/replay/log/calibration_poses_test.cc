@@ -167,17 +167,27 @@ TEST(OperatorCalibration, OverlayRoundTripsAndNamesBadFields) {
 // The command line: a biased operator's log, calibrated, then read with
 // the overlay: the corrected gloves are the unbiased operator's to within
 // the fit's error.
+// `egotwin synth-log` of a biased operator with a calibration segment into
+// DIR/biased.jsonl, then `egotwin calibrate` of it into DIR/cal.yaml;
+// returns calibrate's output.
+std::string synthesizeAndCalibrate(const test::TempDir& dir, const std::string& scenario, int seed) {
+  const std::string biased = (dir.path() / "biased.jsonl").string(), cal = (dir.path() / "cal.yaml").string();
+  std::string out;
+  EXPECT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario " + scenario + " --seed " +
+                          std::to_string(seed) + " --calibration-segment --bias-gain 0.1 --bias-offset-deg 6 --out " +
+                          test::shellQuote(biased) + " 2>&1", out), 0)
+      << out;
+  EXPECT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " calibrate " + test::shellQuote(biased) +
+                          " --out " + test::shellQuote(cal) + " 2>&1", out), 0)
+      << out;
+  return out;
+}
+
 TEST(OperatorCalibration, CalibrateWritesWhatTheOverlayOptionReads) {
   test::TempDir dir;
   const std::string biased = (dir.path() / "biased.jsonl").string(), cal = (dir.path() / "cal.yaml").string();
-  std::string out;
-  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario tomato-sorting --seed 5 "
-                          "--calibration-segment --bias-gain 0.1 --bias-offset-deg 6 --out " +
-                          test::shellQuote(biased) + " 2>&1", out), 0)
-      << out;
-  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " calibrate " + test::shellQuote(biased) +
-                          " --out " + test::shellQuote(cal) + " 2>&1", out), 0)
-      << out;
+  const std::string out = synthesizeAndCalibrate(dir, "tomato-sorting", 5);
+  ASSERT_FALSE(::testing::Test::HasFailure()) << out;
   EXPECT_NE(out.find("right hand: 14 poses"), std::string::npos) << out;
   EXPECT_NE(out.find("value(s) 8 alike in every pose"), std::string::npos) << out;
   const auto overlay = retarget::loadOperatorCalibration(cal);
@@ -209,14 +219,8 @@ TEST(OperatorCalibration, CalibrateWritesWhatTheOverlayOptionReads) {
 TEST(OperatorCalibration, TheLogsMetadataCanNameItsOverlay) {
   test::TempDir dir;
   const std::string biased = (dir.path() / "biased.jsonl").string(), cal = (dir.path() / "cal.yaml").string();
-  std::string out;
-  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " synth-log --scenario hand-exercise --seed 3 "
-                          "--calibration-segment --bias-gain 0.1 --bias-offset-deg 6 --out " +
-                          test::shellQuote(biased) + " 2>&1", out), 0)
-      << out;
-  ASSERT_EQ(test::run(test::shellQuote(test::egotwinBinary()) + " calibrate " + test::shellQuote(biased) +
-                          " --out " + test::shellQuote(cal) + " 2>&1", out), 0)
-      << out;
+  const std::string out = synthesizeAndCalibrate(dir, "hand-exercise", 3);
+  ASSERT_FALSE(::testing::Test::HasFailure()) << out;
   LogSource explicit_source;
   explicit_source.log = biased;
   explicit_source.calibration_overlay = cal;
